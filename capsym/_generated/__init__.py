@@ -1,0 +1,1 @@
+"""Numeric code generated from the derivations by `capsym codegen`."""

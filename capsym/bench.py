@@ -1,0 +1,137 @@
+"""``capsym bench``: speed against error, printed as Markdown tables.
+
+Timings are the best of several repeats on this machine; errors are measured against
+mpmath at 40 digits on the same float64 inputs.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+__all__ = ["run"]
+
+
+def _best(fn, repeat=5) -> float:
+    best = math.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def _table(header, rows) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def check_speed() -> str:
+    """`capsym check` cold (empty cache) and warm (its cache filled)."""
+    rows = []
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "XDG_CACHE_HOME": cache}
+        for label in ("cold", "with cache"):
+            start = time.perf_counter()
+            subprocess.run(
+                [sys.executable, "-m", "capsym.cli", "check"], env=env, check=True, capture_output=True
+            )
+            rows.append([f"`capsym check`, {label}", f"{time.perf_counter() - start:.1f} s"])
+    return _table(["run", "wall time"], rows)
+
+
+def import_speed() -> str:
+    code = "import time; t = time.perf_counter(); import capsym.trapping; print(time.perf_counter() - t)"
+    times = [
+        float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+        for _ in range(5)
+    ]
+    return _table(
+        ["import", "best of 5"],
+        [["`import capsym.trapping` (numpy, no SymPy)", f"{min(times) * 1e3:.0f} ms"]],
+    )
+
+
+def _errors(fn, thetas) -> tuple[float, float]:
+    """Max relative error over random angles, and over small angles."""
+    import mpmath
+
+    def ref(t):
+        with mpmath.workdps(40):
+            return float(-mpmath.pi * (1 - mpmath.cos(mpmath.mpf(float(t)))) ** 2)
+
+    out = []
+    for ts in thetas:
+        got = np.asarray(fn(ts), dtype=float)
+        exact = np.array([ref(t) for t in ts])
+        out.append(float(np.max(np.abs(got - exact) / np.abs(exact))))
+    return out[0], out[1]
+
+
+def numeric_speed(points: int = 10**6) -> str:
+    """The generated trapping energy against hand-written NumPy, lambdify and evalf."""
+    import sympy as sp
+
+    from capsym._generated.planar import trapping_from_liquid
+    from capsym.engine import Session
+    from capsym.sections import planar as P
+
+    rng = np.random.default_rng(0)
+    theta = rng.uniform(0, math.pi, points)
+    a = np.ones(points)
+    samples = (rng.uniform(1e-2, math.pi, 400), 10 ** rng.uniform(-8, -2, 400))
+
+    # Every variant gets the same arguments: an array of radii, a scalar tension.
+    def radii(t):
+        return a[: np.size(t)].reshape(np.shape(t))
+
+    def hand_stable(t):
+        return -4 * np.pi * radii(t) ** 2 * 1.0 * np.sin(t / 2) ** 4
+
+    def hand_naive(t):
+        return -np.pi * radii(t) ** 2 * 1.0 * (1 - np.cos(t)) ** 2
+
+    result = Session().derive("planar.trapping_from_liquid")
+    printed_form = result.steps[-1].lhs  # the step before the half-angle rewrite
+    naive_lambdified = sp.lambdify((P.A, P.theta0, P.GAMMA), printed_form, "numpy")
+    rows = []
+    for label, fn in (
+        ("generated (`capsym._generated.planar`)", lambda t: trapping_from_liquid(radii(t), t, 1.0)),
+        ("hand-written NumPy, same half-angle formula", hand_stable),
+        ("hand-written NumPy, (1 - cos)^2 as printed", hand_naive),
+        ("sympy.lambdify of the (1 - cos)^2 form", lambda t: naive_lambdified(radii(t), t, 1.0)),
+    ):
+        seconds = _best(lambda fn=fn: fn(theta))
+        err, small = _errors(fn, samples)
+        rows.append([label, f"{seconds / points * 1e9:.1f} ns", f"{err:.1e}", f"{small:.1e}"])
+    subs = [{P.A: 1, P.theta0: float(t), P.GAMMA: 1} for t in theta[:200]]
+    seconds = _best(lambda: [result.rhs.evalf(17, subs=s) for s in subs], repeat=1) / len(subs)
+
+    def evalf(ts):
+        return [float(result.rhs.evalf(17, subs={P.A: 1, P.theta0: float(t), P.GAMMA: 1})) for t in ts]
+
+    err, small = _errors(evalf, samples)
+    rows.append(
+        ["SymPy `evalf` (17 digits) of the result", f"{seconds * 1e9:.0f} ns", f"{err:.1e}", f"{small:.1e}"]
+    )
+    header = [
+        "trapping energy, 10^6 points",
+        "time per point",
+        "max rel. error, theta in [0.01, pi]",
+        "max rel. error, theta in [1e-8, 1e-2]",
+    ]
+    return _table(header, rows)
+
+
+def run(what: str = "all", points: int = 10**6) -> None:
+    parts = {"check": check_speed, "import": import_speed, "numeric": lambda: numeric_speed(points)}
+    for name, fn in parts.items():
+        if what in ("all", name):
+            print(fn(), end="\n\n", flush=True)

@@ -1,0 +1,159 @@
+"""Write the derivations as LaTeX: one file per paper section, the errata, a master file.
+
+The output depends only on the results (SymPy's printer is deterministic), so a fresh
+``capsym latex`` reproduces the committed ``derivations/`` byte for byte.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import sympy as sp
+
+from capsym.engine import Check, Result, Session, Verdict, entries
+from capsym.sections import SECTIONS
+
+__all__ = ["DERIVATIONS", "README", "render", "stale", "write"]
+
+DERIVATIONS = Path("derivations")  # relative to the working directory: the repository root
+README = Path("README.md")
+_START, _END = "<!-- results:start (capsym latex) -->", "<!-- results:end -->"
+
+_PREAMBLE = r"""\documentclass[11pt]{article}
+\usepackage[margin=2cm]{geometry}
+\usepackage{amsmath,amssymb}
+\allowdisplaybreaks
+\setlength{\parindent}{0pt}
+\title{capsym: the review's results, derived and checked}
+\date{}
+\begin{document}
+\maketitle
+Every step below was checked by SymPy when this file was generated: as a symbolic
+identity, an exact integral, a series to the stated order, or (marked as such, never a
+proof) a numeric spot check at high precision.  Premises are stated, not checked.
+Each result is compared with the paper's printed form; the errata list the differences.
+"""
+
+_CHECK_WORDS = {
+    Check.PREMISE: "premise",
+    Check.IDENTITY: "identity",
+    Check.INTEGRAL: "exact integral",
+    Check.SERIES: "series",
+    Check.NUMERIC: "numeric spot check (not a proof)",
+}
+
+
+def _text(s: str) -> str:
+    """Escape plain text for LaTeX; inline $...$ is kept."""
+    parts = re.split(r"(\$[^$]*\$)", s)
+    table = {
+        "\\": r"\textbackslash{}",
+        "_": r"\_",
+        "&": r"\&",
+        "%": r"\%",
+        "#": r"\#",
+        "^": r"\^{}",
+        "{": r"\{",
+        "}": r"\}",
+        "~": r"\~{}",
+    }
+    return "".join(p if p.startswith("$") else "".join(table.get(c, c) for c in p) for p in parts)
+
+
+def _math(expr) -> str:
+    return sp.latex(expr)
+
+
+def _relation(result: Result) -> str:
+    return f"{_math(result.lhs)} = {_math(result.rhs)}"
+
+
+def _provenance(result: Result) -> str:
+    label = f", eq.~\\texttt{{{_text(result.label)}}}" if result.label else ""
+    return f"Result \\texttt{{{_text(result.key)}}}{label}."
+
+
+def _result(result: Result) -> str:
+    lines = [f"\\subsection*{{{_text(result.title)}}}", _provenance(result), ""]
+    lines.append("\\begin{enumerate}")
+    for step in result.steps:
+        how = _CHECK_WORDS[step.check] + (f", {step.detail}" if step.detail else "")
+        lines.append(f"\\item {_text(step.rule)} \\hfill[{_text(how)}]")
+        lines.append(f"\\[ {_math(step.lhs)} = {_math(step.rhs)} \\]")
+    lines.append("\\end{enumerate}")
+    lines.append(f"Result: \\[ {_relation(result)} \\]")
+    if result.conditions:
+        lines.append("Valid for: " + "; ".join(_text(c) for c in result.conditions) + ".\n")
+    if result.verdict is Verdict.NOT_PRINTED:
+        lines.append("Not printed in the paper.\n")
+    else:
+        lines.append(f"Printed: \\[ {result.printed_display} \\]")
+        reason = f" {_text(result.reason)}" if result.reason else ""
+        lines.append(f"Verdict: \\textbf{{{result.verdict.value}}}.{reason}\n")
+    return "\n".join(lines)
+
+
+def render(session: Session | None = None) -> dict[str, str]:
+    """File name -> contents of every generated LaTeX file."""
+    session = session or Session()
+    files: dict[str, str] = {}
+    results = [session.derive(e.key) for e in entries()]
+    for slug, title in SECTIONS.items():
+        body = [_result(r) for r in results if r.section == title]
+        files[f"{slug}.tex"] = f"\\section{{{_text(title)}}}\n\n" + "\n".join(body)
+    errata = [r for r in results if r.verdict.is_erratum]
+    rows = []
+    for r in errata:
+        rows.append(
+            f"\\paragraph{{{_text(r.title)}}} {_provenance(r)} Verdict: \\textbf{{{r.verdict.value}}}.\n"
+            f"Printed: \\[ {r.printed_display} \\]\nDerived: \\[ {_relation(r)} \\]\n{_text(r.reason)}\n"
+        )
+    files["errata.tex"] = "\\section{Errata}\n\n" + "\n".join(rows)
+    inputs = "".join(f"\\input{{{slug}}}\n" for slug in SECTIONS)
+    files["main.tex"] = _PREAMBLE + "\n" + inputs + "\\input{errata}\n\\end{document}\n"
+    return {name: text if text.endswith("\n") else text + "\n" for name, text in files.items()}
+
+
+def results_table(session: Session) -> str:
+    """The README's table of results and verdicts (Markdown)."""
+    rows = ["| result | paper label | verdict | steps |", "|---|---|---|---|"]
+    for e in entries():
+        r = session.derive(e.key)
+        rows.append(f"| `{r.key}` | {r.label or '-'} | {r.verdict.value} | {len(r.steps)} |")
+    return "\n".join(rows)
+
+
+def _readme(session: Session) -> str | None:
+    """README.md with its results table regenerated, or None if it has no table markers."""
+    if not README.exists():
+        return None
+    text = README.read_text()
+    if _START not in text or _END not in text:
+        return None
+    head, rest = text.split(_START, 1)
+    _, tail = rest.split(_END, 1)
+    return f"{head}{_START}\n{results_table(session)}\n{_END}{tail}"
+
+
+def _outputs(directory: Path, session: Session | None) -> dict[Path, str]:
+    session = session or Session()
+    files = {directory / name: text for name, text in render(session).items()}
+    readme = _readme(session)
+    if readme is not None:
+        files[README] = readme
+    return files
+
+
+def write(directory: Path = DERIVATIONS, session: Session | None = None) -> list[Path]:
+    """Regenerate derivations/ and the README's results table."""
+    directory.mkdir(parents=True, exist_ok=True)
+    files = _outputs(directory, session)
+    for path, text in files.items():
+        path.write_text(text)
+    return list(files)
+
+
+def stale(directory: Path = DERIVATIONS, session: Session | None = None) -> list[Path]:
+    """Generated files whose committed copy differs from a fresh rendering."""
+    return [p for p, text in _outputs(directory, session).items() if not p.exists() or p.read_text() != text]

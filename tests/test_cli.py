@@ -1,0 +1,74 @@
+"""The command line: check, list, errata, and the freshness of generated files."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from capsym import codegen, latex
+from capsym.cli import main
+from capsym.engine import Session
+
+
+def test_check_json_lists_every_result(capsys):
+    assert main(["check", "--json", "--no-cache"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert {"key", "section", "paper_label", "verdict", "steps", "seconds"} <= set(rows[0])
+    by_key = {r["key"]: r for r in rows}
+    assert by_key["planar.distortion_energy"]["paper_label"] == "p2"
+    assert by_key["planar.wetted_area"]["verdict"] == "typo"
+    assert all(r["steps"] > 0 for r in rows)
+
+
+def test_check_table_and_progress(capsys):
+    assert main(["check"]) == 0
+    out = capsys.readouterr()
+    assert "planar.trapping_energy" in out.out and "verdict" in out.out
+    assert "ok (" in out.err
+
+
+def test_errata_json(capsys):
+    assert main(["errata", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert {"key", "paper_label", "printed", "derived", "verdict", "reason"} <= set(rows[0])
+    assert {r["verdict"] for r in rows} <= {"typo", "convention", "underspecified", "subtle"}
+    assert any(r["key"] == "planar.pinned_trapping_energy" and r["paper_label"] == "p1" for r in rows)
+
+
+def test_list(capsys):
+    assert main(["list"]) == 0
+    assert "planar.pinned_hole" in capsys.readouterr().out
+
+
+def test_a_failing_step_makes_check_exit_nonzero(monkeypatch, capsys):
+    import sympy as sp
+
+    from capsym.engine import registry
+
+    def broken(d):
+        d.step(sp.Integer(1), sp.Integer(2), rule="one is two")
+
+    monkeypatch.setitem(
+        registry._REGISTRY, "test.broken", registry.Entry("test.broken", "broken", "s", None, broken)
+    )
+    assert main(["check", "--no-cache"]) == 1
+    assert "one is two" in capsys.readouterr().err
+
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_generated_numeric_modules_are_fresh(session):
+    assert codegen.stale(session) == [], "run `capsym codegen` and commit"
+
+
+def test_generated_latex_is_fresh_and_deterministic(session, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    assert latex.stale(session=session) == [], "run `capsym latex` and commit"
+    assert latex.render(session) == latex.render(Session())
+
+
+@pytest.mark.parametrize("cmd", [["latex", "--check"], ["codegen", "--check"]])
+def test_check_flags_pass_on_a_fresh_tree(cmd, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    assert main(cmd) == 0
