@@ -84,6 +84,7 @@ def _summary(result, seconds: float) -> dict:
         "key": result.key,
         "title": result.title,
         "section": result.section,
+        "subsection": result.subsection,
         "paper_label": result.label,
         "verdict": result.verdict.value,
         "steps": len(result.steps),

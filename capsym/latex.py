@@ -70,8 +70,9 @@ def _relation(result: Result) -> str:
 
 
 def _provenance(result: Result) -> str:
+    where = f"; paper: ``{_text(result.subsection)}''" if result.subsection else ""
     label = f", eq.~\\texttt{{{_text(result.label)}}}" if result.label else ""
-    return f"Result \\texttt{{{_text(result.key)}}}{label}."
+    return f"Result \\texttt{{{_text(result.key)}}}{where}{label}."
 
 
 def _result(result: Result) -> str:

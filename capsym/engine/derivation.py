@@ -34,10 +34,20 @@ class VerdictError(Exception):
 class Derivation:
     """Builds one result; every ``step`` is checked as it is taken."""
 
-    def __init__(self, key: str, *, title: str, section: str, label: str | None, session: Session):
+    def __init__(
+        self,
+        key: str,
+        *,
+        title: str,
+        section: str,
+        label: str | None,
+        session: Session,
+        subsection: str | None = None,
+    ):
         self.key = key
         self.title = title
         self.section = section
+        self.subsection = subsection
         self.label = label
         self._session = session
         self._steps: list[Step] = []
@@ -89,16 +99,26 @@ class Derivation:
         return rhs
 
     def solve(
-        self, equation: sp.Eq, unknown: sp.Symbol, *, rule: str, pick: int = 0, label: str | None = None
+        self,
+        equation: sp.Eq,
+        unknown: sp.Symbol,
+        *,
+        rule: str,
+        pick: int = 0,
+        solution: sp.Basic | None = None,
+        label: str | None = None,
     ):
         """Solve ``equation`` for ``unknown`` and record ``unknown = solution``.
 
-        The step is checked by substituting the solution back into the equation.
+        SymPy's solution number ``pick`` is taken unless ``solution`` is given (the root on
+        the physical branch, which ``rule`` names); either way the step is checked by
+        substituting the solution back into the equation.
         """
-        solutions = sp.solve(equation, unknown)
-        if len(solutions) <= pick:
-            raise StepError(self.key, rule, equation, unknown, CheckFailed(f"no solution number {pick}"))
-        solution = solutions[pick]
+        if solution is None:
+            solutions = sp.solve(equation, unknown)
+            if len(solutions) <= pick:
+                raise StepError(self.key, rule, equation, unknown, CheckFailed(f"no solution number {pick}"))
+            solution = solutions[pick]
         residual = (equation.lhs - equation.rhs).subs(unknown, solution)
         start = time.perf_counter()
         try:
@@ -164,6 +184,7 @@ class Derivation:
             key=self.key,
             title=self.title,
             section=self.section,
+            subsection=self.subsection,
             label=self.label,
             lhs=lhs,
             rhs=rhs,

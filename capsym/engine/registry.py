@@ -29,18 +29,25 @@ class Entry:
     section: str
     label: str | None
     func: DerivationFunction
+    subsection: str | None = None
 
 
 _REGISTRY: dict[str, Entry] = {}
 
 
-def derivation(key: str, *, title: str, section: str, label: str | None = None):
-    """Register ``func(d: Derivation) -> Result`` under the stable name ``key``."""
+def derivation(
+    key: str, *, title: str, section: str, subsection: str | None = None, label: str | None = None
+):
+    """Register ``func(d: Derivation) -> Result`` under the stable name ``key``.
+
+    ``section`` and ``subsection`` are the paper's headings, ``label`` its ``\\label`` of the
+    printed equation (None where the paper gives none).
+    """
 
     def register(func: DerivationFunction) -> DerivationFunction:
         if key in _REGISTRY and _REGISTRY[key].func.__qualname__ != func.__qualname__:
             raise ValueError(f"result key {key!r} registered twice")
-        _REGISTRY[key] = Entry(key, title, section, label, func)
+        _REGISTRY[key] = Entry(key, title, section, label, func, subsection)
         return func
 
     return register
@@ -78,7 +85,9 @@ class Session:
             if key not in registry:
                 raise KeyError(f"no result registered as {key!r}")
             e = registry[key]
-            d = Derivation(e.key, title=e.title, section=e.section, label=e.label, session=self)
+            d = Derivation(
+                e.key, title=e.title, section=e.section, subsection=e.subsection, label=e.label, session=self
+            )
             result = e.func(d)
             if result.key != key:
                 raise ValueError(f"derivation {key!r} returned result {result.key!r}")

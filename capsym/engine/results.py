@@ -89,6 +89,7 @@ class Result:
     differs_by: sp.Basic | None = None
     depends: tuple[str, ...] = ()
     seconds: float = 0.0
+    subsection: str | None = None
 
     @property
     def relation(self) -> sp.Eq:

@@ -6,6 +6,8 @@ of radius a at the interface has its centre at z = -a cos(theta).  Slopes are sm
 |grad h| << 1, and the expansion parameter epsilon counts powers of h.
 """
 
+from functools import partial
+
 import sympy as sp
 
 from capsym.codegen import Numeric
@@ -25,8 +27,10 @@ from capsym.sections._common import (
 )
 
 SECTION = SECTIONS["planar"]
-EQUILIBRIUM = "Particle with an equilibrium contact angle"
-PINNED = "Particle with a pinned, undulated contact line"
+_equilibrium = partial(derivation, section=SECTION, subsection="Particle with an equilibrium contact angle")
+_pinned_line = partial(
+    derivation, section=SECTION, subsection="Particle with a pinned, undulated contact line"
+)
 
 theta0 = sp.Symbol("theta_0", nonnegative=True)  # equilibrium contact angle, 0 <= theta_0 <= pi
 theta_t = sp.Symbol("theta_trapped", nonnegative=True)  # immersion angle of a pinned particle
@@ -63,7 +67,7 @@ _TENSIONS = (
 # -- equilibrium contact angle ---------------------------------------------------------------
 
 
-@derivation("planar.centre_height", title="Immersion of a sphere at contact angle theta", section=SECTION)
+@_equilibrium("planar.centre_height", title="Immersion of a sphere at contact angle theta")
 def centre_height(d: Derivation):
     n_s = sp.Matrix([sp.sin(vartheta), 0, sp.cos(vartheta)])  # sphere normal, (x, y, z)
     e_z = sp.Matrix([0, 0, 1])
@@ -75,7 +79,10 @@ def centre_height(d: Derivation):
         "sits at polar angle vartheta from the top of the sphere",
     )
     where = d.solve(
-        sp.Eq(sp.cos(theta0), angle), vartheta, rule="so the contact line sits at vartheta = theta_0", pick=-1
+        sp.Eq(sp.cos(theta0), angle),
+        vartheta,
+        rule="so the contact line sits at vartheta = theta_0, the root in [0, pi]",
+        solution=theta0,
     )
     on_plane = sp.Eq(z_c + A * sp.cos(where), 0)
     depth = d.solve(on_plane, z_c, rule="the contact line lies in the plane interface z = 0")
@@ -90,14 +97,14 @@ def centre_height(d: Derivation):
     )
 
 
-@derivation("planar.wetted_area", title="Area of the sphere wetted by the vapour", section=SECTION)
+@_equilibrium("planar.wetted_area", title="Area of the sphere wetted by the vapour")
 def wetted_area(d: Derivation):
     depth = d.use("planar.centre_height").rhs
     d.solve(
         sp.Eq(A * sp.cos(vartheta) + depth, 0),
         vartheta,
         rule="points of the sphere at polar angle vartheta lie above the interface for vartheta < theta_0",
-        pick=-1,
+        solution=theta0,
     )
     cap = sp.Integral(A**2 * sp.sin(vartheta), (vartheta, 0, theta0), (PHI, 0, 2 * sp.pi))
     area = d.step(
@@ -119,7 +126,7 @@ def wetted_area(d: Derivation):
     )
 
 
-@derivation("planar.hole_area", title="The hole the sphere makes in the interface", section=SECTION)
+@_equilibrium("planar.hole_area", title="The hole the sphere makes in the interface")
 def hole_area(d: Derivation):
     depth = d.use("planar.centre_height").rhs
     radius2 = d.step(
@@ -155,7 +162,7 @@ def _surface_energy(theta):
     )
 
 
-@derivation("planar.young", title="Young's equation from the minimum of the surface energy", section=SECTION)
+@_equilibrium("planar.young", title="Young's equation from the minimum of the surface energy")
 def young(d: Derivation):
     theta = theta0
     energy = d.premise(
@@ -195,7 +202,7 @@ def young(d: Derivation):
     )
 
 
-@derivation("planar.energy_change", title="Energy change on attachment from the liquid", section=SECTION)
+@_equilibrium("planar.energy_change", title="Energy change on attachment from the liquid")
 def energy_change(d: Derivation):
     A_SL2 = 4 * sp.pi * A**2 - A_SV
     E1 = d.premise(
@@ -269,31 +276,21 @@ def _half(theta: sp.Symbol, phase: str) -> sp.Expr:
     return sp.sin(theta / 2) if phase == "liquid" else sp.cos(theta / 2)
 
 
-@derivation("planar.trapping_from_liquid", title="Trapping energy, arriving from the liquid", section=SECTION)
-def trapping_from_liquid(d: Derivation):
-    energy = _trapping(d, "liquid")
-    return d.result(
-        dE,
-        energy,
-        symbols=described(_THETA0, among=energy),
-        conditions=("0 <= theta_0 <= pi",),
-        verdict=Verdict.NOT_PRINTED,
-    )
+def _trapping_from(phase: str) -> None:
+    @_equilibrium(f"planar.trapping_from_{phase}", title=f"Trapping energy, arriving from the {phase}")
+    def derive(d: Derivation):
+        energy = _trapping(d, phase)
+        symbols = described(_THETA0, among=energy)
+        return d.result(
+            dE, energy, symbols=symbols, conditions=("0 <= theta_0 <= pi",), verdict=Verdict.NOT_PRINTED
+        )
 
 
-@derivation("planar.trapping_from_vapour", title="Trapping energy, arriving from the vapour", section=SECTION)
-def trapping_from_vapour(d: Derivation):
-    energy = _trapping(d, "vapour")
-    return d.result(
-        dE,
-        energy,
-        symbols=described(_THETA0, among=energy),
-        conditions=("0 <= theta_0 <= pi",),
-        verdict=Verdict.NOT_PRINTED,
-    )
+for _phase in ("liquid", "vapour"):
+    _trapping_from(_phase)
 
 
-@derivation("planar.trapping_energy", title="Trapping energy of a sphere (Pieranski)", section=SECTION)
+@_equilibrium("planar.trapping_energy", title="Trapping energy of a sphere (Pieranski)")
 def trapping_energy(d: Derivation):
     liquid = d.use("planar.trapping_from_liquid").rhs
     vapour = d.use("planar.trapping_from_vapour").rhs
@@ -341,7 +338,7 @@ def trapping_energy(d: Derivation):
 _h = h_fn(R, PHI)
 
 
-@derivation("planar.multipoles", title="Multipole solution of Laplace's equation", section=SECTION)
+@_pinned_line("planar.multipoles", title="Multipole solution of Laplace's equation")
 def multipoles(d: Derivation):
     radial = sp.Function("R_n")(R)
     ode = R**2 * radial.diff(R, 2) + R * radial.diff(R) - n**2 * radial
@@ -394,7 +391,7 @@ def _normal(d: Derivation):
     )
 
 
-@derivation("planar.normal", title="Small-slope normal to the interface", section=SECTION, label="en")
+@_pinned_line("planar.normal", title="Small-slope normal to the interface", label="en")
 def normal(d: Derivation):
     e_n = _normal(d).subs(eps, 1)
     return d.result(
@@ -444,17 +441,21 @@ def _force(d: Derivation, profile: sp.Expr) -> sp.Matrix:
     return _contour(GAMMA * _on_contact_line(m, profile))
 
 
-def _torque(d: Derivation, profile: sp.Expr) -> sp.Matrix:
+def _moment(d: Derivation) -> sp.Matrix:
+    """R x m on a contact line at radius r, to first order in the slope."""
     m = _conormal(d)
     lever = sp.Matrix([R, 0, eps * _h])  # the contact line point R = r e_r + h e_z
-    moment = d.step(
+    return d.step(
         cross(lever, m),
         sp.Matrix([0, eps * (_h - R * _h.diff(R)), 0]),
         rule="R x m with R = a e_r + h e_z, to first order",
         by=Check.SERIES,
         order=(eps, 2),
-    ).subs(eps, 1)
-    return _contour(GAMMA * _on_contact_line(moment, profile))
+    )
+
+
+def _torque(d: Derivation, profile: sp.Expr) -> sp.Matrix:
+    return _contour(GAMMA * _on_contact_line(_moment(d).subs(eps, 1), profile))
 
 
 _E_Z = sp.Matrix([0, 0, 1])
@@ -465,7 +466,49 @@ _B0 = Symbol(b0, "monopole strength", "m")
 _B1 = Symbol(b1, "dipole amplitude at the contact line", "m")
 
 
-@derivation("planar.monopole_force", title="Capillary force on a monopole", section=SECTION, label="force")
+@_pinned_line("planar.monopole_conormal", title="Conormal on the contact line of a monopole")
+def monopole_conormal(d: Derivation):
+    m = _on_contact_line(_conormal(d).subs(eps, 1), b0 * sp.log(R))
+    return d.result(
+        sp.Symbol(r"\mathbf{m}"),
+        m,
+        symbols=described(_B0, among=m),
+        conditions=(SMALL_SLOPE,),
+        printed=sp.Matrix([1, 0, b0 / A]),
+        printed_tex=r"= {{\bf{e}}_r} + \frac{{{b_0}}}{a}{{\bf{e}}_z}.",
+        verdict=Verdict.AGREES,
+    )
+
+
+@_pinned_line("planar.dipole_conormal", title="Conormal on the contact line of a dipole")
+def dipole_conormal(d: Derivation):
+    m = _on_contact_line(_conormal(d).subs(eps, 1), b1 * A / R * sp.cos(PHI))
+    return d.result(
+        sp.Symbol(r"\mathbf{m}"),
+        m,
+        symbols=described(_B1, among=m),
+        conditions=(SMALL_SLOPE,),
+        printed=sp.Matrix([1, 0, -b1 / A * sp.cos(PHI)]),
+        printed_tex=r"{\bf{m}} = {{\bf{e}}_r} - \frac{{{b_1}}}{a}\cos \phi~{{\bf{e}}_z}.",
+        verdict=Verdict.AGREES,
+    )
+
+
+@_pinned_line("planar.dipole_moment_arm", title="Moment R x m on the contact line of a dipole")
+def dipole_moment_arm(d: Derivation):
+    moment = _on_contact_line(_moment(d).subs(eps, 1), b1 * A / R * sp.cos(PHI))
+    return d.result(
+        sp.Symbol(r"\mathbf{R} \times \mathbf{m}"),
+        moment,
+        symbols=described(_B1, among=moment),
+        conditions=(SMALL_SLOPE, "|b_1| << a"),
+        printed=sp.Matrix([0, 2 * b1 * sp.cos(PHI), 0]),
+        printed_tex=r"&= {{\bf{e}}_\phi }({b_1}\cos \phi  + {b_1}\cos \phi ) = 2{b_1}\cos \phi~{{\bf{e}}_\phi },",
+        verdict=Verdict.AGREES,
+    )
+
+
+@_pinned_line("planar.monopole_force", title="Capillary force on a monopole", label="force")
 def monopole_force(d: Derivation):
     integral = _force(d, b0 * sp.log(R))
     force = d.step(
@@ -496,7 +539,7 @@ _MODE = (
 )
 
 
-@derivation("planar.mode_force", title="No capillary force from any mode n >= 1", section=SECTION)
+@_pinned_line("planar.mode_force", title="No capillary force from any mode n >= 1")
 def mode_force(d: Derivation):
     force = d.step(
         _force(d, _mode(k + 1)),
@@ -507,7 +550,7 @@ def mode_force(d: Derivation):
     return d.result(_FORCE, force, symbols=(), conditions=(SMALL_SLOPE,), verdict=Verdict.NOT_PRINTED)
 
 
-@derivation("planar.dipole_torque", title="Capillary torque on a dipole", section=SECTION)
+@_pinned_line("planar.dipole_torque", title="Capillary torque on a dipole")
 def dipole_torque(d: Derivation):
     torque = _torque(d, _mode(1, b1, d1))
     torque = d.step(
@@ -528,9 +571,7 @@ def dipole_torque(d: Derivation):
     )
 
 
-@derivation(
-    "planar.mode_torque", title="No capillary torque from the monopole or any mode n >= 2", section=SECTION
-)
+@_pinned_line("planar.mode_torque", title="No capillary torque from the monopole or any mode n >= 2")
 def mode_torque(d: Derivation):
     d.step(
         _torque(d, b0 * sp.log(R)),
@@ -550,7 +591,7 @@ def mode_torque(d: Derivation):
 # -- distortion energy ------------------------------------------------------------------------
 
 
-@derivation("planar.area_element", title="Small-slope area element", section=SECTION)
+@_pinned_line("planar.area_element", title="Small-slope area element")
 def area_element(d: Derivation):
     slope2 = sp.Symbol("s", nonnegative=True)  # |grad h|^2
     element = d.step(
@@ -573,7 +614,7 @@ def area_element(d: Derivation):
     )
 
 
-@derivation("planar.mode_energy", title="Distortion energy of a pinned mode of order n", section=SECTION)
+@_pinned_line("planar.mode_energy", title="Distortion energy of a pinned mode of order n")
 def mode_energy(d: Derivation):
     d.use("planar.area_element")
     grad = gradient_polar(_mode(n))
@@ -598,9 +639,7 @@ def mode_energy(d: Derivation):
     )
 
 
-@derivation(
-    "planar.distortion_energy", title="Distortion energy of the quadrupole", section=SECTION, label="p2"
-)
+@_pinned_line("planar.distortion_energy", title="Distortion energy of the quadrupole", label="p2")
 def distortion_energy(d: Derivation):
     general = d.use("planar.mode_energy").rhs
     energy = d.step(
@@ -619,11 +658,7 @@ def distortion_energy(d: Derivation):
     )
 
 
-@derivation(
-    "planar.pinned_hole",
-    title="Hole and wetted area of a sphere with an undulated contact line",
-    section=SECTION,
-)
+@_pinned_line("planar.pinned_hole", title="Hole and wetted area of a sphere with an undulated contact line")
 def pinned_hole(d: Derivation):
     height = A * sp.cos(theta_t) + eps * h_qp * sp.cos(n * PHI)  # contact line above the centre
     cap = sp.Integral(A * (A - height), (PHI, 0, 2 * sp.pi))
@@ -676,10 +711,9 @@ def _pinned(d: Derivation, phase: str) -> sp.Expr:
 _PINNED_SYMBOLS = (_THETA_T, _THETA0, Symbol(h_qp, "quadrupole amplitude at the contact line", "m"))
 
 
-@derivation(
+@_pinned_line(
     "planar.pinned_trapping_energy",
     title="Trapping energy with a pinned quadrupole",
-    section=SECTION,
     label="p1",
 )
 def pinned_trapping_energy(d: Derivation):
@@ -701,10 +735,8 @@ def pinned_trapping_energy(d: Derivation):
     )
 
 
-@derivation(
-    "planar.pinned_trapping_from_vapour",
-    title="Trapping energy with a pinned quadrupole, from the vapour",
-    section=SECTION,
+@_pinned_line(
+    "planar.pinned_trapping_from_vapour", title="Trapping energy with a pinned quadrupole, from the vapour"
 )
 def pinned_trapping_from_vapour(d: Derivation):
     energy = _pinned(d, "vapour")
