@@ -57,6 +57,9 @@ def _text(s: str) -> str:
         "{": r"\{",
         "}": r"\}",
         "~": r"\~{}",
+        "<": r"$<$",  # OT1 text fonts have no < > |
+        ">": r"$>$",
+        "|": r"$|$",
     }
     return "".join(p if p.startswith("$") else "".join(table.get(c, c) for c in p) for p in parts)
 

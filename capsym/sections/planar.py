@@ -177,12 +177,12 @@ def young(d: Derivation):
     )
     stationary = sp.solve(sp.Eq(slope / (2 * sp.pi * A**2 * sp.sin(theta)), 0), gamma_SV)[0]
     d.step(
-        slope.subs(gamma_SV, stationary),
+        sp.Subs(slope, gamma_SV, stationary),
         0,
         rule="stationary for 0 < theta_0 < pi when gamma_SV - gamma_SL = gamma_LV cos theta_0",
     )
     d.step(
-        sp.diff(energy, theta, 2).subs(gamma_SV, stationary),
+        sp.Subs(sp.diff(energy, theta, 2), gamma_SV, stationary),
         2 * sp.pi * A**2 * GAMMA * sp.sin(theta) ** 2,
         rule="the second derivative there is positive: a minimum",
     )
