@@ -12,7 +12,7 @@ from pathlib import Path
 import sympy as sp
 
 from capsym.engine import Check, Result, Session, Verdict, entries
-from capsym.sections import SECTIONS
+from capsym.sections import PAPER
 
 __all__ = ["DERIVATIONS", "README", "render", "stale", "write"]
 
@@ -103,9 +103,13 @@ def render(session: Session | None = None) -> dict[str, str]:
     session = session or Session()
     files: dict[str, str] = {}
     results = [session.derive(e.key) for e in entries()]
-    for slug, title in SECTIONS.items():
-        body = [_result(r) for r in results if r.section == title]
-        files[f"{slug}.tex"] = f"\\section{{{_text(title)}}}\n\n" + "\n".join(body)
+    unknown = {r.section for r in results} - set(PAPER.values())
+    if unknown:
+        raise ValueError(f"results name sections the paper does not have: {sorted(unknown)}")
+    slugs = [slug for slug, title in PAPER.items() if any(r.section == title for r in results)]
+    for slug in slugs:
+        body = [_result(r) for r in results if r.section == PAPER[slug]]
+        files[f"{slug}.tex"] = f"\\section{{{_text(PAPER[slug])}}}\n\n" + "\n".join(body)
     errata = [r for r in results if r.verdict.is_erratum]
     rows = []
     for r in errata:
@@ -114,7 +118,7 @@ def render(session: Session | None = None) -> dict[str, str]:
             f"Printed: \\[ {r.printed_display} \\]\nDerived: \\[ {_relation(r)} \\]\n{_text(r.reason)}\n"
         )
     files["errata.tex"] = "\\section{Errata}\n\n" + "\n".join(rows)
-    inputs = "".join(f"\\input{{{slug}}}\n" for slug in SECTIONS)
+    inputs = "".join(f"\\input{{{slug}}}\n" for slug in slugs)
     files["main.tex"] = _PREAMBLE + "\n" + inputs + "\\input{errata}\n\\end{document}\n"
     return {name: text if text.endswith("\n") else text + "\n" for name, text in files.items()}
 

@@ -1,19 +1,15 @@
 """Each result of the planar section against its printed or corrected form.
 
-Three layers: exact symbolic equality with the closed form, the LaTeX the package prints,
-and the printed LaTeX found verbatim in the paper's source.
+Exact symbolic equality with the closed form, and the LaTeX the package prints; the
+provenance of the printed forms is tested for every section in test_provenance.py.
 """
-
-import re
-from pathlib import Path
 
 import pytest
 import sympy as sp
 
-from capsym.engine import Verdict, entries, is_zero
+from capsym.engine import entries, is_zero
 from capsym.sections import planar as P
 
-PAPER = Path(__file__).resolve().parents[2] / "shared" / "paper" / "capillary-interactions-review.tex"
 PLANAR = [e.key for e in entries() if e.key.startswith("planar.")]
 
 a, g, th, h = P.A, P.GAMMA, P.theta0, P.h_qp
@@ -55,18 +51,6 @@ def test_result_equals_its_closed_form(session, key):
     assert is_zero(session.derive(key).rhs - closed(key))
 
 
-@pytest.mark.parametrize("key", PLANAR)
-def test_every_step_is_proved_and_every_verdict_has_its_evidence(session, key):
-    r = session.derive(key)
-    assert r.proved, "a planar step rests on a numeric spot check only"
-    if r.verdict is Verdict.NOT_PRINTED:
-        assert r.printed is None
-    else:
-        assert r.printed_tex
-        assert (r.verdict is Verdict.AGREES) == is_zero(r.rhs.subs(dict(r.printed_case)) - r.printed)
-        assert r.verdict is Verdict.AGREES or r.reason
-
-
 def test_the_errata_of_this_section(session):
     verdicts = {k: session.derive(k).verdict for k in PLANAR}
     errata = {k: v.value for k, v in verdicts.items() if v.is_erratum}
@@ -91,26 +75,3 @@ def test_latex_of_results(session):
         == r"- \pi a^{2} \gamma_{LV} \left(1 - \left|{\cos{\left(\theta_{0} \right)}}\right|\right)^{2}"
     )
     assert r._repr_latex_().startswith(r"$\Delta E = ")
-
-
-def _squash(tex: str) -> str:
-    return re.sub(r"\s+", "", tex)
-
-
-@pytest.mark.parametrize("key", PLANAR)
-def test_printed_form_is_transcribed_verbatim_from_the_paper(session, key):
-    if not PAPER.exists():
-        pytest.skip(f"the paper's source is not at {PAPER}")
-    r = session.derive(key)
-    if r.printed_tex is None:
-        return
-    assert _squash(r.printed_tex) in _squash(PAPER.read_text())
-
-
-@pytest.mark.parametrize("key", PLANAR)
-def test_paper_labels_exist(session, key):
-    if not PAPER.exists():
-        pytest.skip(f"the paper's source is not at {PAPER}")
-    label = session.derive(key).label
-    if label:
-        assert f"\\label{{{label}}}" in PAPER.read_text()

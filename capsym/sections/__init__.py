@@ -1,16 +1,31 @@
-"""The derivations, one module per section of the paper, in the paper's order."""
+"""The derivations, one module per section (or subsection) of the paper.
+
+``PAPER`` lists the paper's sections in order, each with the slug of its LaTeX file in
+``derivations/``; ``MODULES`` lists the modules that hold derivations.
+"""
 
 import importlib
 
-__all__ = ["SECTIONS", "load"]
+__all__ = ["MODULES", "PAPER", "load"]
 
-#: module name -> the paper's section title
-SECTIONS = {
+#: slug -> the paper's section title, in the paper's order
+PAPER = {
     "planar": "The trapping of isolated particles on planar interfaces",
+    "curved": "Isolated particles trapped on curved interfaces",
+    "pair": "Pair interaction on planar interfaces",
+    "curvature_energy": "Capillary curvature energy",
+    "asymptotics": "Local expansion of the curvature field in terms of matched asymptotics",
+    "electrostatics": "Electrostatic analogies",
+    "experiments": "Experimental observations",
+    "near_field": "Near-field repulsion",
+    "micropost": "Curved interface",
 }
+
+#: modules of capsym.sections holding derivations, in the paper's order
+MODULES = ("planar", "reflections")
 
 
 def load() -> None:
-    """Import every section module, which registers its derivations."""
-    for name in SECTIONS:
+    """Import every derivation module, which registers its derivations."""
+    for name in MODULES:
         importlib.import_module(f"capsym.sections.{name}")

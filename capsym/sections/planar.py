@@ -12,7 +12,7 @@ import sympy as sp
 
 from capsym.codegen import Numeric
 from capsym.engine import Check, Derivation, Symbol, Verdict, derivation
-from capsym.sections import SECTIONS
+from capsym.sections import PAPER
 from capsym.sections._common import (
     GAMMA,
     PHI,
@@ -26,7 +26,7 @@ from capsym.sections._common import (
     to_cartesian,
 )
 
-SECTION = SECTIONS["planar"]
+SECTION = PAPER["planar"]
 _equilibrium = partial(derivation, section=SECTION, subsection="Particle with an equilibrium contact angle")
 _pinned_line = partial(
     derivation, section=SECTION, subsection="Particle with a pinned, undulated contact line"

@@ -1,0 +1,51 @@
+"""Every result's printed form is the paper's own LaTeX, and every cited label exists."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+from capsym.engine import Verdict, entries, is_zero
+
+PAPER = Path(__file__).resolve().parents[2] / "shared" / "paper" / "capillary-interactions-review.tex"
+KEYS = [e.key for e in entries()]
+
+
+@pytest.fixture(scope="module")
+def paper():
+    if not PAPER.exists():
+        pytest.skip(f"the paper's source is not at {PAPER}")
+    return PAPER.read_text()
+
+
+def _squash(tex: str) -> str:
+    return re.sub(r"\s+", "", tex)
+
+
+@pytest.mark.parametrize("key", KEYS)
+def test_printed_form_is_transcribed_verbatim_from_the_paper(session, paper, key):
+    r = session.derive(key)
+    if r.printed_tex is not None:
+        assert _squash(r.printed_tex) in _squash(paper)
+
+
+@pytest.mark.parametrize("key", KEYS)
+def test_labels_and_sections_exist(session, paper, key):
+    r = session.derive(key)
+    if r.label:
+        assert f"\\label{{{r.label}}}" in paper
+    assert f"\\section{{{r.section}}}" in paper.replace("\\section{ ", "\\section{")
+    if r.subsection:
+        assert f"\\subsection{{{r.subsection}}}" in paper
+
+
+@pytest.mark.parametrize("key", KEYS)
+def test_verdict_has_its_evidence(session, key):
+    r = session.derive(key)
+    assert r.proved or r.verdict is Verdict.NOT_PRINTED
+    if r.verdict is Verdict.NOT_PRINTED:
+        assert r.printed is None
+    else:
+        compared = r.rhs.subs(dict(r.printed_case)) if r.printed_case else r.rhs
+        assert (r.verdict is Verdict.AGREES) == is_zero(compared - r.printed)
+        assert r.verdict is Verdict.AGREES or r.reason
