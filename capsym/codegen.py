@@ -79,7 +79,7 @@ def _docstring(result: Result, spec: Numeric) -> str:
 
 
 def _function(name, args, doc, replacements, reduced, printer, vector, complete=True):
-    lines = [f"def {name}({', '.join(args)}):", textwrap.indent(f'"""{doc}"""', "    ")]
+    lines = [f"def {name}({', '.join(args)}):", textwrap.indent(f'r"""{doc}"""', "    ")]
     for sym, value in replacements:
         lines.append(f"    {sym} = {printer.doprint(value)}")
     if vector is None:  # mpmath: scalars, a tuple for a vector; constants as mpf too

@@ -7,28 +7,28 @@ import numpy
 
 
 def trapping_from_liquid(a, theta, gamma):
-    """Trapping energy, arriving from the liquid: the derived form of result 'planar.trapping_from_liquid' (fixed: nothing).
+    r"""Trapping energy, arriving from the liquid: the derived form of result 'planar.trapping_from_liquid' (fixed: nothing).
 
     Arguments, in order: a, theta, gamma."""
     return -4*numpy.pi*a**2*gamma*numpy.sin((1/2)*theta)**4
 
 
 def trapping_from_vapour(a, theta, gamma):
-    """Trapping energy, arriving from the vapour: the derived form of result 'planar.trapping_from_vapour' (fixed: nothing).
+    r"""Trapping energy, arriving from the vapour: the derived form of result 'planar.trapping_from_vapour' (fixed: nothing).
 
     Arguments, in order: a, theta, gamma."""
     return -4*numpy.pi*a**2*gamma*numpy.cos((1/2)*theta)**4
 
 
 def mode_energy(h, gamma, m):
-    """Distortion energy of a pinned mode of order n: the derived form of result 'planar.mode_energy' (fixed: B_n = 0).
+    r"""Distortion energy of a pinned mode of order n: the derived form of result 'planar.mode_energy' (fixed: B_n = 0).
 
     Arguments, in order: h, gamma, m."""
     return (1/2)*numpy.pi*gamma*h**2*m
 
 
 def pinned_from_liquid(a, theta, gamma, h, theta0):
-    """Trapping energy with a pinned quadrupole: the derived form of result 'planar.pinned_trapping_energy' (fixed: nothing).
+    r"""Trapping energy with a pinned quadrupole: the derived form of result 'planar.pinned_trapping_energy' (fixed: nothing).
 
     Arguments, in order: a, theta, gamma, h, theta0."""
     t0 = numpy.sin((1/2)*theta)**2
@@ -36,7 +36,7 @@ def pinned_from_liquid(a, theta, gamma, h, theta0):
 
 
 def pinned_from_vapour(a, theta, gamma, h, theta0):
-    """Trapping energy with a pinned quadrupole, from the vapour: the derived form of result 'planar.pinned_trapping_from_vapour' (fixed: nothing).
+    r"""Trapping energy with a pinned quadrupole, from the vapour: the derived form of result 'planar.pinned_trapping_from_vapour' (fixed: nothing).
 
     Arguments, in order: a, theta, gamma, h, theta0."""
     t0 = numpy.cos((1/2)*theta)**2
@@ -44,14 +44,14 @@ def pinned_from_vapour(a, theta, gamma, h, theta0):
 
 
 def pinned_hole(a, theta, h):
-    """Hole and wetted area of a sphere with an undulated contact line: the derived form of result 'planar.pinned_hole' (fixed: n = 2).
+    r"""Hole and wetted area of a sphere with an undulated contact line: the derived form of result 'planar.pinned_hole' (fixed: n = 2).
 
     Arguments, in order: a, theta, h."""
     return numpy.pi*a**2*numpy.sin(theta)**2 - 1/2*numpy.pi*h**2
 
 
 def monopole_force(gamma, b0):
-    """Capillary force on a monopole: the derived form of result 'planar.monopole_force' (fixed: nothing).
+    r"""Capillary force on a monopole: the derived form of result 'planar.monopole_force' (fixed: nothing).
 
     Arguments, in order: gamma, b0."""
     out = numpy.empty(numpy.broadcast_shapes(numpy.shape(gamma), numpy.shape(b0)) + (3,))
@@ -62,7 +62,7 @@ def monopole_force(gamma, b0):
 
 
 def dipole_torque(a, gamma, b1, d1):
-    """Capillary torque on a dipole: the derived form of result 'planar.dipole_torque' (fixed: nothing).
+    r"""Capillary torque on a dipole: the derived form of result 'planar.dipole_torque' (fixed: nothing).
 
     Arguments, in order: a, gamma, b1, d1."""
     t0 = 2*numpy.pi*a*gamma

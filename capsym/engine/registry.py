@@ -54,11 +54,16 @@ def derivation(
 
 
 def entries() -> list[Entry]:
-    """Every registered derivation, in the order of the paper's sections."""
+    """Every registered derivation: modules in the paper's order, each in its own order.
+
+    The order does not depend on which module happened to be imported first.
+    """
     from capsym import sections
 
     sections.load()
-    return list(_REGISTRY.values())
+    rank = {f"capsym.sections.{name}": i for i, name in enumerate(sections.MODULES)}
+    listed = list(_REGISTRY.values())
+    return sorted(listed, key=lambda e: (rank.get(e.func.__module__, len(rank)), listed.index(e)))
 
 
 def default_cache_path() -> Path:

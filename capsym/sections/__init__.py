@@ -22,7 +22,7 @@ PAPER = {
 }
 
 #: modules of capsym.sections holding derivations, in the paper's order
-MODULES = ("planar", "reflections")
+MODULES = ("planar", "curved", "reflections", "curvature_energy")
 
 
 def load() -> None:

@@ -5,17 +5,18 @@ centres, from 1 to 2); both angles phi_j and orientations alpha_j are measured f
 axis, counter-clockwise.  A quadrupole is written in the complex variable z = r e^{i phi}
 as Re[h a^2 e^{2 i alpha} / z^2], which makes its expansion about the other particle a
 binomial series.  This module derives the neighbour's far field at particle 1, the field
-reflected by particle 1, and the deviatoric curvature the neighbour imposes; the energy of
-the pair rests on the closure of the curvature energy and is not derived here yet.
+reflected by particle 1, the deviatoric curvature the neighbour imposes, and from the
+curvature energy (module curvature_energy) the pair energy to O(r_12^-4).
 """
 
 from functools import partial
 
 import sympy as sp
 
+from capsym.codegen import Numeric
 from capsym.engine import Check, Derivation, Symbol, Verdict, derivation
 from capsym.sections import PAPER
-from capsym.sections._common import A, described
+from capsym.sections._common import GAMMA, A, described
 from capsym.sections._laplace import exterior_dirichlet, shifted_multipole
 
 _reflections = partial(derivation, section=PAPER["pair"], subsection="Method of reflections")
@@ -194,3 +195,100 @@ def neighbour_curvature(d: Derivation):
         reason="Holds for h_qp2 >= 0; in general |Delta c_0| = 12 |h_qp2| a^2 / r_12^4 (a negative amplitude "
         "is the same quadrupole turned by 90 degrees).",
     )
+
+
+def _leading_coupling():
+    return -12 * GAMMA * sp.pi * A**4 * h1 * h2 * sp.cos(2 * (alpha1 + alpha2)) / r12**4
+
+
+@_reflections(
+    "reflections.particle_energy", title="Energy of particle 1 in its neighbour's field", label="pair-22"
+)
+def particle_energy(d: Derivation):
+    from capsym.sections import curved
+    from capsym.sections._common import PHI, R
+
+    E0 = sp.Symbol(r"\Delta E_0")
+    coupling = sp.expand(d.use("curvature_energy.rotated").rhs - E0)
+    far = d.use("reflections.far_field").rhs
+    term = sp.Add(*[t for t in sp.Add.make_args(sp.expand(far)) if t.has(r1**2)])
+    curvature = 12 * h2 * A**2 / r12**4  # signed: a negative h_qp2 turns the saddle by 90 degrees
+    d.step(
+        term.subs({r1: R, phi1: PHI}),
+        curved.host_field(-alpha2).subs({curved.H0: 0, curved.dc0: curvature}),
+        rule="near particle 1 the neighbour's curvature term is a saddle with Delta c_0 = 12 h_qp2 a^2 / r_12^4 "
+        "and its c_1 axis at -alpha_2",
+    )
+    turn = sp.Symbol("psi", real=True)
+    d.step(
+        curved.host_field(turn).subs(PHI, PHI + turn),
+        curved.host_field(0),
+        rule="rotating the coordinates by psi turns the saddle to psi = 0 and the quadrupole to alpha - psi",
+    )
+    full = coupling.subs(
+        {curved.alpha: alpha1 + alpha2, curved.h_qp: h1, curved.dc0: curvature}, simultaneous=True
+    )
+    t = sp.Symbol("t", positive=True)  # 1 / r_12
+    energy = d.step(
+        full.subs(r12, 1 / t),
+        _leading_coupling().subs(r12, 1 / t),
+        rule="to O(r_12^-4): the pinning cost gamma pi Delta c_0^2 a^4 / 8 is O(r_12^-8)",
+        by=Check.SERIES,
+        order=(t, 5),
+    ).subs(t, 1 / r12)
+    return d.result(
+        sp.Symbol(r"\Delta E_1"),
+        energy,
+        symbols=described(*_PAIR[2:], among=energy),
+        conditions=(FAR, "the curvature energy closed consistently (curvature_energy.rotated)"),
+        printed=-GAMMA * sp.pi * A**2 * 6 * h1 * h2 * A**2 / r12**4 * sp.cos(2 * (alpha1 + alpha2)),
+        printed_tex=r"\Delta {E_1}=E_{II}-E_{I} =  - \gamma_{LV} \pi {a^2}\frac{{6{h_{{{qp}_1}}}{h_{{{qp}_2}}}{a^2}}}{{r_{12}^4}}\cos 2({\alpha _1} + {\alpha _2}).",
+        verdict=Verdict.SUBTLE,
+        differs_by=_leading_coupling() / 2,
+        reason="With the consistent curvature energy the energy of particle 1 in its neighbour's field is "
+        "-12 gamma pi a^4 h_qp1 h_qp2 cos 2(alpha_1 + alpha_2) / r_12^4, twice the printed value and by itself "
+        "the whole interaction; the printed pair energy is right because the superposition "
+        "Delta E_1 + Delta E_2 doubles the halved single-particle energy.",
+    )
+
+
+@_reflections("reflections.pair_energy", title="Pair interaction energy in the far field")
+def pair_energy(d: Derivation):
+    single = d.use("reflections.particle_energy").rhs
+    d.premise(
+        sp.Symbol(r"\Delta E"),
+        sp.Symbol(r"\Delta E_1"),
+        rule="inserting particle 1 into the interface shaped by particle 2 changes the energy by particle 1's "
+        "own energy and the interaction; its disturbance vanishes far away and on particle 2's pinned "
+        "contact line, which is the closure of the curvature energy, so Delta E_1 is the interaction",
+    )
+    swapped = single.subs({h1: h2, h2: h1, alpha1: alpha2, alpha2: alpha1}, simultaneous=True)
+    energy = d.step(swapped, single, rule="symmetric in the two particles: counted once, not twice")
+    return d.result(
+        sp.Symbol(r"\Delta E"),
+        energy,
+        symbols=described(*_PAIR[2:], among=energy),
+        conditions=(FAR, "to O(a^4 / r_12^4)", "both particles free to shift and tilt"),
+        printed=-GAMMA * sp.pi * A**2 * 12 * h1 * h2 * A**2 / r12**4 * sp.cos(2 * (alpha1 + alpha2)),
+        printed_tex=r"\Delta E = \Delta {E_1} + \Delta {E_2}=- \gamma_{LV} \pi {a^2}\frac{{12{h_{{qp_1}}}{h_{{qp_2}}}{a^2}}}{{{r_{12} ^4}}}\cos 2({\alpha _1} + {\alpha _2}).",
+        verdict=Verdict.AGREES,
+    )
+
+
+# -- numeric functions ------------------------------------------------------------------------
+
+NUMERIC = (
+    Numeric(
+        "pair_energy_order4",
+        "reflections.pair_energy",
+        (
+            ("r12", r12),
+            ("a", A),
+            ("h1", h1),
+            ("h2", h2),
+            ("alpha1", alpha1),
+            ("alpha2", alpha2),
+            ("gamma", GAMMA),
+        ),
+    ),
+)

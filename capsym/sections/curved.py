@@ -1,0 +1,344 @@
+"""Isolated particles trapped on curved interfaces: the host, the disturbance, the excess area.
+
+The host is the interface without the particle, expanded about the particle's centre in its
+tangent plane.  A disk-like particle of contact-line radius a pins its contact line at
+h = h_qp cos 2(phi - alpha) + omega, where omega is its vertical shift.  The energy is the
+excess area, to second order in slopes.
+
+One of its terms, the integral over the interface of grad(eta) . grad(h_host), converges only
+conditionally: the disturbance decays as r^-2 while the host's slope grows as r.  Taken
+angle first, as the paper does, it vanishes.  A pinned outer boundary (the disturbance
+vanishing on r = R, then R -> infinity) gives it a finite value instead; that closure is the
+one that agrees with the torque from the contact-line stress (module curvature_energy),
+with Dirichlet's principle for a flat pinned disk, and with the pair interaction.
+"""
+
+from functools import partial
+
+import sympy as sp
+
+from capsym.engine import Check, Derivation, Symbol, Verdict, derivation
+from capsym.sections import PAPER
+from capsym.sections._common import GAMMA, PHI, A, R, described, gradient_polar, laplacian_polar
+from capsym.sections._laplace import exterior_dirichlet
+
+_curved = partial(derivation, section=PAPER["curved"])
+
+X, Y = sp.symbols("X Y", real=True)  # coordinates along the principal axes
+x, y = sp.symbols("x y", real=True)
+c1, c2 = sp.symbols("c_1 c_2", real=True)
+psi = sp.Symbol("psi", real=True)  # direction of the principal axis of c_1
+H0 = sp.Symbol("H_0", real=True)
+dc0 = sp.Symbol(r"\Delta c_0", nonnegative=True)
+h_qp = sp.Symbol("h_qp", real=True)
+alpha = sp.Symbol("alpha", real=True)
+R_out = sp.Symbol("R", positive=True)  # the pinned outer boundary
+omega = sp.Symbol("omega_0", real=True)
+h_host = sp.Symbol("h_host")
+eta = sp.Symbol("eta")
+
+SMALL = "|grad h| << 1 and a c << 1 for either principal curvature c"
+
+_HOST = (
+    Symbol(H0, "mean curvature of the host at the particle's centre, (c_1 + c_2)/2", "1/m"),
+    Symbol(dc0, "deviatoric curvature of the host, c_1 - c_2 >= 0", "1/m"),
+    Symbol(psi, "direction of the principal axis with the larger curvature c_1", "rad"),
+)
+_PARTICLE = (
+    Symbol(h_qp, "quadrupole amplitude of the pinned contact line", "m"),
+    Symbol(alpha, "orientation of the quadrupole from the principal axis of c_1", "rad"),
+)
+_SYMBOLS = (*_HOST, *_PARTICLE, Symbol(R_out, "radius of the pinned outer boundary", "m"))
+
+
+def host_field(phase: sp.Expr = 0) -> sp.Expr:
+    """The host saddle with the principal axis of c_1 at angle ``phase``."""
+    return H0 * R**2 / 2 + dc0 / 4 * R**2 * sp.cos(2 * (PHI - phase))
+
+
+@_curved("curved.host", title="The host interface as a local Monge expansion")
+def host(d: Derivation):
+    principal = d.premise(
+        h_host,
+        (c1 * X**2 + c2 * Y**2) / 2,
+        rule="in the tangent plane at the particle's centre, along the principal axes, a smooth "
+        "surface is z = (c_1 X^2 + c_2 Y^2)/2 + O(r^3); no linear term in its own tangent plane",
+    )
+    rotated = principal.subs(
+        {X: x * sp.cos(psi) + y * sp.sin(psi), Y: -x * sp.sin(psi) + y * sp.cos(psi)}, simultaneous=True
+    )
+    polar = rotated.subs({x: R * sp.cos(PHI), y: R * sp.sin(PHI)}, simultaneous=True)
+    general = host_field(psi).subs({H0: (c1 + c2) / 2, dc0: c1 - c2})
+    d.step(polar, general, rule="rotate the axes by psi and pass to polar coordinates")
+    d.step(
+        laplacian_polar(host_field(psi), evaluate=False),
+        2 * H0,
+        rule="small-slope mean curvature: the Laplacian of the host is 2 H_0",
+    )
+    field = host_field(psi)
+    return d.result(
+        h_host,
+        field,
+        symbols=described(*_HOST, among=field),
+        conditions=(SMALL, "c_1 > c_2, so Delta c_0 > 0 and psi is the direction of c_1"),
+        printed=host_field(0),
+        printed_tex=r"{h_{host}} = \frac{{{{r^2}H_0}}}{2} + \frac{{\Delta {c_0}}}{4}{r^2}\cos 2\phi.",
+        printed_case={psi: 0},
+        verdict=Verdict.AGREES,
+    )
+
+
+def _solution():
+    return exterior_dirichlet(h_qp * sp.cos(2 * (PHI - alpha)), host_field(), r=R, phi=PHI, a=A)
+
+
+@_curved("curved.vertical_shift", title="The particle's vertical shift in a curved host")
+def vertical_shift(d: Derivation):
+    d.use("curved.host")
+    solution = _solution()
+    shift = d.step(
+        -solution.offset,
+        H0 * A**2 / 2,
+        rule="no decaying harmonic carries the constant mode of the boundary data: the particle shifts",
+    )
+    return d.result(
+        omega,
+        shift,
+        symbols=described(*_HOST, among=shift),
+        conditions=(SMALL,),
+        printed=A**2 * H0 / 2,
+        printed_tex=r"\omega_0={{{a^2}{H_0}} \mathord{\left/"
+        "\n"
+        r" {\vphantom {{{a^2}{H_0}} 2}} \right."
+        "\n"
+        r" \kern-\nulldelimiterspace} 2}",
+        verdict=Verdict.AGREES,
+    )
+
+
+@_curved("curved.disturbance", title="The disturbance of the host by the pinned particle")
+def disturbance(d: Derivation):
+    d.use("curved.host")
+    solution = _solution()
+    field = solution.eta
+    d.step(laplacian_polar(field, evaluate=False), 0, rule="eta is harmonic outside the particle")
+    d.step(
+        (host_field() + field).subs(R, A),
+        h_qp * sp.cos(2 * (PHI - alpha)) + d.use("curved.vertical_shift").rhs,
+        rule="host + eta meets the pinned contact line, shifted by omega_0",
+    )
+    d.step(sp.limit(field, R, sp.oo), 0, rule="eta decays at infinity")
+    split = A**2 / R**2 * (h_qp * sp.cos(2 * (PHI - alpha)) - A**2 * dc0 / 4 * sp.cos(2 * PHI))
+    field = d.step(
+        field, split, rule="the particle-sourced part eta_qp and the induced (reflected) part eta_ind"
+    )
+    return d.result(
+        eta,
+        field,
+        symbols=described(*_HOST[:2], *_PARTICLE, among=field),
+        conditions=(SMALL,),
+        printed=(h_qp - A**2 * dc0 / 4) * A**2 / R**2 * sp.cos(2 * PHI),
+        printed_tex=r"&\eta  = \left({{h_{qp}} - \frac{{{a^2}\Delta {c_0}}}{4}}\right)\frac{{{a^2}}}{{{r^2}}}\cos 2\phi ,",
+        printed_case={alpha: 0},
+        verdict=Verdict.AGREES,
+    )
+
+
+def _parts():
+    qp = h_qp * A**2 / R**2 * sp.cos(2 * (PHI - alpha))
+    induced = -(A**2) * dc0 / 4 * A**2 / R**2 * sp.cos(2 * PHI)
+    return qp, induced
+
+
+def _area(integrand: sp.Expr, inner=A, outer=sp.oo) -> sp.Integral:
+    return sp.Integral(integrand * R, (PHI, 0, 2 * sp.pi), (R, inner, outer))
+
+
+def _dot(u, v):
+    return gradient_polar(u).dot(gradient_polar(v))
+
+
+@_curved("curved.hole_term", title="The curvature contribution to the hole", label="host-11")
+def hole_term(d: Derivation):
+    d.use("curved.host")
+    field = host_field()
+    term = d.step(
+        -_area(_dot(field, field) / 2, inner=0, outer=A),
+        -sp.pi * A**2 * (A**2 * H0**2 / 4 + A**2 * dc0**2 / 16),
+        rule="the host's excess area over the hole P, which the particle removes",
+        by=Check.INTEGRAL,
+    )
+    return d.result(
+        sp.Symbol("A_1"),
+        term,
+        symbols=described(*_HOST[:2], among=term),
+        conditions=(SMALL,),
+        printed=-sp.pi * A**2 * (A**2 * H0**2 / 4 + A**2 * dc0**2 / 16),
+        printed_tex=r" - \mathop{{\int\!\!\!\!\!\int}\mkern-21mu \bigcirc}\limits_P "
+        "\n"
+        r" {(\frac{{\nabla {h_{host}} \cdot \nabla {h_{host}}}}{2}){\rm{d}}x{\rm{d}}y}  =  - \pi {a^2}\left({\frac{{{a^2}H_0^2}}{4} + \frac{{{a^2}\Delta c_0^2}}{{16}}}\right).",
+        verdict=Verdict.AGREES,
+    )
+
+
+@_curved("curved.induced_term", title="The excess area of the induced disturbance")
+def induced_term(d: Derivation):
+    d.use("curved.disturbance")
+    _, induced = _parts()
+    term = d.step(
+        _area(_dot(induced, induced) / 2),
+        sp.pi * A**4 * dc0**2 / 16,
+        rule="equal and opposite to the deviatoric part of the hole term",
+        by=Check.INTEGRAL,
+    )
+    return d.result(
+        sp.Symbol("A_2"),
+        term,
+        symbols=described(*_HOST[1:2], among=term),
+        conditions=(SMALL,),
+        verdict=Verdict.NOT_PRINTED,
+    )
+
+
+@_curved("curved.cross_term", title="The interaction of the two parts of the disturbance")
+def cross_term(d: Derivation):
+    d.use("curved.disturbance")
+    qp, induced = _parts()
+    term = d.step(
+        _area(_dot(qp, induced)),
+        -sp.pi / 2 * dc0 * A**2 * h_qp * sp.cos(2 * alpha),
+        rule="integrate over the interface r > a (absolutely convergent)",
+        by=Check.INTEGRAL,
+    )
+    return d.result(
+        sp.Symbol("A_3"),
+        term,
+        symbols=described(*_HOST[1:2], *_PARTICLE, among=term),
+        conditions=(SMALL,),
+        printed=-sp.pi / 2 * dc0 * A**2 * h_qp,
+        printed_tex=r"{{\nabla {\eta _{qp}} \cdot \nabla {\eta _{ind}}}{\rm{d}}x{\rm{d}}y}  =  - \frac{\pi }{2}\Delta {c_0}{a^2}{h_{qp}}.",
+        printed_case={alpha: 0},
+        verdict=Verdict.AGREES,
+    )
+
+
+def pinned_disturbance(outer: sp.Symbol = R_out) -> sp.Expr:
+    """The disturbance with the outer boundary r = ``outer`` pinned to the host."""
+    qp, induced = _parts()
+    at_a = sp.expand((qp + induced).subs(R, A))
+    radial = (A**2 / R**2 - A**2 * R**2 / outer**4) / (1 - A**4 / outer**4)
+    return sp.expand(at_a * radial)
+
+
+@_curved("curved.fifth_term", title="The conditionally convergent fifth term")
+def fifth_term(d: Derivation):
+    d.use("curved.disturbance")
+    qp, induced = _parts()
+    host = host_field()
+    integrand = sp.expand(_dot(qp + induced, host) * R)
+    angle_first = d.step(
+        sp.Integral(integrand, (PHI, 0, 2 * sp.pi)),
+        0,
+        rule="as the paper takes it, angle first: the integrand is a pure cos 4phi, sin 4phi mode",
+        by=Check.INTEGRAL,
+    )
+    d.step(
+        sp.Integral(integrand, (R, A, R_out), (PHI, 0, 2 * sp.pi)),
+        angle_first,
+        rule="over any disk r < R, radius first, also 0; but |integrand| ~ 1/r, so the integral is not "
+        "absolutely convergent and its value depends on how the far field is closed",
+        by=Check.INTEGRAL,
+    )
+    pinned = pinned_disturbance()
+    d.step(laplacian_polar(pinned, evaluate=False), 0, rule="closure: the disturbance on a < r < R, harmonic")
+    d.step(pinned.subs(R, R_out), 0, rule="closure: pinned to the host on the outer circle r = R")
+    d.step(pinned.subs(R, A), sp.expand((qp + induced).subs(R, A)), rule="closure: the same contact line")
+    finite = sp.Integral(sp.expand(_dot(pinned, host) * R), (PHI, 0, 2 * sp.pi), (R, A, R_out))
+    value = -sp.pi / 2 * dc0 * A**2 * h_qp * sp.cos(2 * alpha) + sp.pi * dc0**2 * A**4 / 8
+    term = d.step(
+        finite,
+        value,
+        rule="with the outer boundary pinned the integral is the same for every R, hence also as R -> infinity",
+        by=Check.INTEGRAL,
+    )
+    return d.result(
+        sp.Symbol("A_5"),
+        term,
+        symbols=described(*_HOST[1:2], *_PARTICLE, among=term),
+        conditions=(SMALL, "the far interface pinned to the host (the disturbance vanishes far away)"),
+        printed=sp.S.Zero,
+        printed_tex=r"\text{the fifth term is identically zero}",
+        verdict=Verdict.SUBTLE,
+        reason="The integral of grad(eta).grad(h_host) over the interface converges only conditionally; "
+        "angle first it vanishes, but with the disturbance pinned to zero on a far circle r = R it is "
+        "-(pi/2) Delta c_0 a^2 h_qp cos 2alpha + pi Delta c_0^2 a^4 / 8 for every R, and only this value "
+        "agrees with the torque from the contact-line stress, Dirichlet's principle and the pair energy.",
+    )
+
+
+@_curved("curved.pressure_work", title="Pressure-volume work of the particle's vertical shift")
+def pressure_work(d: Derivation):
+    shift = d.use("curved.vertical_shift").rhs
+    dp = d.premise(
+        sp.Symbol("Delta p"),
+        2 * GAMMA * H0,
+        rule="Young-Laplace: the pressure jump is gamma times the curvature 2 H_0",
+    )
+    integrand = (host_field() - shift) * R
+    work = d.step(
+        dp * sp.Integral(integrand, (PHI, 0, 2 * sp.pi), (R, 0, A)),
+        -GAMMA * sp.pi * A**2 * H0**2 * A**2 / 2,
+        rule="the pressure jump times the volume between the host and the shifted particle over the hole, "
+        "as the paper takes it (fixed pressure)",
+        by=Check.INTEGRAL,
+    )
+    return d.result(
+        sp.Symbol("W_p"),
+        work,
+        symbols=described(*_HOST[:1], among=work),
+        conditions=(SMALL, "fixed pressure jump; the particle's own volume not counted"),
+        printed=-GAMMA * sp.pi * A**2 * H0**2 * A**2 / 2,
+        printed_tex=r"{\left({{h_{host}} - \frac{{{H_0}{a^2}}}{2}}\right){\rm{d}}A}  =  - {\gamma _{LV}\pi}{a^2}\frac{ H_0^2{a^2}}{2}.",
+        verdict=Verdict.AGREES,
+    )
+
+
+@_curved("curved.trapping_energy", title="Trapping energy on a curved interface", label="energy-221")
+def trapping_energy(d: Derivation):
+    planar = sp.Symbol(r"\Delta E_{planar}")
+    hole = d.use("curved.hole_term").rhs
+    induced = d.use("curved.induced_term").rhs
+    cross = d.use("curved.cross_term").rhs
+    fifth = d.use("curved.fifth_term").rhs
+    work = d.use("curved.pressure_work").rhs
+    d.premise(
+        sp.Symbol(r"\Delta A_{LV,particle} - \Delta A_{LV,curved}"),
+        sp.Symbol("A_1") + sp.Symbol("A_2") + sp.Symbol("A_3") + sp.Symbol("A_4") + sp.Symbol("A_5"),
+        rule="the five terms of the excess area (eq. int-1); A_4 = E_dist / gamma is already in Delta E_planar, "
+        "and the wetting energies are unchanged from the planar case",
+    )
+    energy = d.step(
+        planar + GAMMA * (hole + induced + cross + fifth) + work,
+        planar
+        - GAMMA * sp.pi * A**2 * (3 * A**2 * H0**2 / 4 + h_qp * dc0 * sp.cos(2 * alpha))
+        + GAMMA * sp.pi * dc0**2 * A**4 / 8,
+        rule="gather the terms",
+    )
+    printed = planar - GAMMA * sp.pi * A**2 * (3 * A**2 * H0**2 / 4 + h_qp * dc0 / 2)
+    return d.result(
+        sp.Symbol(r"\Delta E"),
+        energy,
+        symbols=(
+            Symbol(planar, "trapping energy on the planar interface, eqs. p1 and p2", "J"),
+            *described(*_HOST[:2], *_PARTICLE, among=energy),
+        ),
+        conditions=(SMALL, "the far interface pinned to the host", "fixed pressure"),
+        printed=printed,
+        printed_tex=r"\Delta E = \Delta {E_{planar}} - {\gamma _{LV}}\pi {a^2}\left({\frac{{3{a^2}H_0^2}}{4} + \frac{{{h_{qp}}\Delta {c_0}}}{2}}\right),",
+        verdict=Verdict.SUBTLE,
+        agrees_when={alpha: 0},
+        differs_by=-GAMMA * sp.pi * A**2 * h_qp * dc0 / 2 + GAMMA * sp.pi * dc0**2 * A**4 / 8,
+        reason="With the fifth term closed consistently the coupling to the deviatoric curvature is "
+        "-gamma pi a^2 h_qp Delta c_0 cos 2alpha, twice the printed value, and a flat pinned disk costs "
+        "+gamma pi Delta c_0^2 a^4 / 8; the printed form also takes alpha = 0.",
+    )
