@@ -130,8 +130,78 @@ def numeric_speed(points: int = 10**6) -> str:
     return _table(header, rows)
 
 
+def _cases(rng, n):
+    """Each public numeric function with random arguments in its domain."""
+    from capsym import curvature, pair, trapping
+
+    u = rng.uniform
+    return [
+        (
+            "trapping.trapping_energy",
+            trapping.trapping_energy,
+            (u(0.1, 10, n), u(0, math.pi, n), u(0.01, 0.1, n)),
+            {},
+        ),
+        ("trapping.distortion_energy", trapping.distortion_energy, (u(-1, 1, n), u(0.01, 0.1, n)), {}),
+        (
+            "trapping.pinned_trapping_energy",
+            trapping.pinned_trapping_energy,
+            (u(0.5, 2, n), u(0, math.pi, n), u(0.01, 0.1, n), u(-0.05, 0.05, n)),
+            {},
+        ),
+        (
+            "curvature.curvature_energy",
+            curvature.curvature_energy,
+            (u(0, 0.1, n),),
+            {"a": 1.0, "h": u(-0.05, 0.05, n), "alpha": u(0, 3, n)},
+        ),
+        (
+            "curvature.curvature_torque",
+            curvature.curvature_torque,
+            (u(0, 0.1, n),),
+            {"a": 1.0, "h": u(-0.05, 0.05, n), "alpha": u(0, 3, n)},
+        ),
+        (
+            "pair.reflections_energy",
+            pair.reflections_energy,
+            (u(2.5, 100, n),),
+            {"a": 1.0, "h1": u(-0.1, 0.1, n), "h2": u(-0.1, 0.1, n), "alpha1": u(0, 3, n)},
+        ),
+    ]
+
+
+def functions_table(points: int = 10**6, checked: int = 200) -> str:
+    """Every public numeric function: time per point in float64, and its largest relative
+    error against its own mpmath path at 40 digits on ``checked`` random points."""
+    rng = np.random.default_rng(0)
+    rows = []
+    for (name, fn, args, kwargs), (_, _, small_args, small_kwargs) in zip(
+        _cases(rng, points), _cases(np.random.default_rng(1), checked), strict=True
+    ):
+        seconds = _best(lambda fn=fn, args=args, kwargs=kwargs: fn(*args, **kwargs), repeat=3)
+        fast = np.asarray(fn(*small_args, **small_kwargs), dtype=float)
+        slow = np.asarray(fn(*small_args, **small_kwargs, dps=40), dtype=object)
+        exact = np.array([float(v) for v in slow.ravel()]).reshape(fast.shape)
+        scale = np.maximum(np.abs(exact), 1e-300)
+        rows.append(
+            [
+                f"`capsym.{name}`",
+                f"{seconds / points * 1e9:.0f} ns",
+                f"{np.max(np.abs(fast - exact) / scale):.1e}",
+            ]
+        )
+    return _table(
+        ["function (10^6 points, validation included)", "time per point", "max rel. error vs mpmath"], rows
+    )
+
+
 def run(what: str = "all", points: int = 10**6) -> None:
-    parts = {"check": check_speed, "import": import_speed, "numeric": lambda: numeric_speed(points)}
+    parts = {
+        "check": check_speed,
+        "import": import_speed,
+        "numeric": lambda: numeric_speed(points),
+        "functions": lambda: functions_table(points),
+    }
     for name, fn in parts.items():
         if what in ("all", name):
             print(fn(), end="\n\n", flush=True)

@@ -187,7 +187,9 @@ def main(argv: list[str] | None = None) -> int:
         p.add_argument("--check", action="store_true", help="fail if the committed copy is stale")
         p.set_defaults(run=run)
     p = sub.add_parser("bench", help="speed against error")
-    p.add_argument("what", nargs="?", default="all", choices=["all", "check", "import", "numeric"])
+    p.add_argument(
+        "what", nargs="?", default="all", choices=["all", "check", "import", "numeric", "functions"]
+    )
     p.add_argument("--points", type=int, default=10**6, help="points for the numeric benchmark")
     p.set_defaults(run=_bench)
     args = parser.parse_args(argv)

@@ -255,10 +255,23 @@ def fifth_term(d: Derivation):
     d.step(pinned.subs(R, A), sp.expand((qp + induced).subs(R, A)), rule="closure: the same contact line")
     finite = sp.Integral(sp.expand(_dot(pinned, host) * R), (PHI, 0, 2 * sp.pi), (R, A, R_out))
     value = -sp.pi / 2 * dc0 * A**2 * h_qp * sp.cos(2 * alpha) + sp.pi * dc0**2 * A**4 / 8
-    term = d.step(
+    d.step(
         finite,
         value,
         rule="with the outer boundary pinned the integral is the same for every R, hence also as R -> infinity",
+        by=Check.INTEGRAL,
+    )
+    d.step(laplacian_polar(host, evaluate=False), 2 * H0, rule="the host is harmonic up to a constant")
+    contact = sp.Integral(
+        -sp.expand((qp + induced).subs(R, A) * sp.diff(host, R).subs(R, A) * A), (PHI, 0, 2 * sp.pi)
+    )
+    term = d.step(
+        contact,
+        value,
+        rule="Green's first identity: on any domain whose far boundaries pin the disturbance to zero (a circle, or "
+        "a micropost and the ring around it) the integral is minus the contact-line integral of "
+        "eta d(h_host)/dr a dphi, less 2 H_0 times the integral of eta (zero here, eta having no constant mode); "
+        "eta on the contact line is fixed by the pinning, so the value does not depend on the far geometry",
         by=Check.INTEGRAL,
     )
     return d.result(
