@@ -59,7 +59,7 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
     >>> math.isclose(e, -12 * math.pi * 0.01 / 10**4)
     True
     """
-    if not isinstance(order, int | np.integer) or order < 0:
+    if isinstance(order, bool) or not isinstance(order, int | np.integer) or order < 0:
         raise ValueError(f"order must be a non-negative integer; got {order!r}")
     if order > _DERIVED_ORDERS:
         raise ValueError(

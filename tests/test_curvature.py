@@ -167,6 +167,7 @@ def test_pair_energy_against_the_result(session):
         (lambda: pair.reflections_energy(1.5, a=1.0, h1=0.1, h2=0.1), "^r12 must exceed 2a"),
         (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, order=6), "^order "),
         (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, order=2.5), "^order "),
+        (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, order=True), "^order "),
         (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, gamma=0), "^gamma "),
     ],
 )

@@ -239,7 +239,7 @@ def fifth_term(d: Derivation):
     angle_first = d.step(
         sp.Integral(integrand, (PHI, 0, 2 * sp.pi)),
         0,
-        rule="as the paper takes it, angle first: the integrand is a pure cos 4phi, sin 4phi mode",
+        rule="as the paper takes it, angle first: the integrand holds only cos 4phi, sin 4phi and (from H_0) cos 2phi modes",
         by=Check.INTEGRAL,
     )
     d.step(
@@ -302,14 +302,19 @@ def pressure_work(d: Derivation):
         dp * sp.Integral(integrand, (PHI, 0, 2 * sp.pi), (R, 0, A)),
         -GAMMA * sp.pi * A**2 * H0**2 * A**2 / 2,
         rule="the pressure jump times the volume between the host and the shifted particle over the hole, "
-        "as the paper takes it (fixed pressure)",
+        "with the paper's sign (fixed pressure); the sign follows from the ensemble and the definition of "
+        "the volume change, which are taken from the paper here, not derived",
         by=Check.INTEGRAL,
     )
     return d.result(
         sp.Symbol("W_p"),
         work,
         symbols=described(*_HOST[:1], among=work),
-        conditions=(SMALL, "fixed pressure jump; the particle's own volume not counted"),
+        conditions=(
+            SMALL,
+            "fixed pressure jump, sign convention as printed (not derived)",
+            "the particle's own volume not counted",
+        ),
         printed=-GAMMA * sp.pi * A**2 * H0**2 * A**2 / 2,
         printed_tex=r"{\left({{h_{host}} - \frac{{{H_0}{a^2}}}{2}}\right){\rm{d}}A}  =  - {\gamma _{LV}\pi}{a^2}\frac{ H_0^2{a^2}}{2}.",
         verdict=Verdict.AGREES,

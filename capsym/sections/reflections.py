@@ -182,7 +182,7 @@ def neighbour_curvature(d: Derivation):
         12 * sp.Abs(h2) * A**2 / r12**4,
         rule="deviatoric curvature Delta c_0 = c_1 - c_2 (c_1 > c_2)",
     )
-    dc0 = sp.Symbol("|Delta c_0|")
+    dc0 = sp.Symbol(r"|\Delta c_0|")
     return d.result(
         dc0,
         deviatoric,
