@@ -16,8 +16,14 @@ from capsym.sections import PAPER
 
 __all__ = ["DERIVATIONS", "README", "render", "stale", "write"]
 
-DERIVATIONS = Path("derivations")  # relative to the working directory: the repository root
-README = Path("README.md")
+def _root() -> Path:
+    """The repository of an editable install, else the working directory."""
+    here = Path(__file__).resolve().parents[1]
+    return here if (here / "pyproject.toml").exists() else Path.cwd()
+
+
+DERIVATIONS = _root() / "derivations"
+README = _root() / "README.md"
 _START, _END = "<!-- results:start (capsym latex) -->", "<!-- results:end -->"
 
 _PREAMBLE = r"""\documentclass[11pt]{article}
