@@ -13,7 +13,10 @@ is the closure consistent with the torque from the contact-line stress (this mod
 :func:`curvature_torque`, computed independently of any closure), with Dirichlet's principle
 for a flat pinned disk, and with the pair interaction; it gives
 
-    E = -gamma pi a^2 (3 a^2 H0^2 / 4 + h dc0 cos 2 alpha) + gamma pi dc0^2 a^4 / 8.
+    E = gamma pi a^4 H0^2 / 4 - gamma pi a^2 h dc0 cos 2 alpha + gamma pi dc0^2 a^4 / 8.
+
+Its mean-curvature term is derived in an explicit fixed-pressure ensemble (the grand
+potential gamma A + (p_V - p_L) V_liquid) for a thin disk-like particle.
 
 ``closure="paper"`` gives the printed eqs. energy-221/energy-23,
 -gamma pi a^2 (3 a^2 H0^2 / 4 + h dc0 cos(2 alpha) / 2).  See ``capsym errata``.
@@ -72,7 +75,8 @@ def curvature_energy(dc0, *, a, h, alpha=0.0, gamma=1.0, H0=0.0, closure="pinned
     H0 : array_like
         Mean curvature (1/length).
     closure : {"pinned", "paper"}
-        How the conditionally convergent term is closed; see the module docstring.
+        The derived energy (pinned far boundary, fixed pressure) or the printed one; see
+        the module docstring.
     dps : int, optional
         Evaluate in mpmath at this many digits.
 
@@ -90,13 +94,10 @@ def curvature_energy(dc0, *, a, h, alpha=0.0, gamma=1.0, H0=0.0, closure="pinned
     True
     """
     args = _args(dc0, a, h, alpha, gamma)
-    mean = evaluate(
-        "curvature_energy",
-        "mean_curvature_energy",
-        {"a": args["a"], "gamma": args["gamma"], "H0": (H0, _REAL)},
-        dps,
-    )
-    coupling = evaluate("curvature_energy", f"coupling_{_closure(closure)}", args, dps)
+    closure = _closure(closure)
+    mean_args = {"a": args["a"], "gamma": args["gamma"], "H0": (H0, _REAL)}
+    mean = evaluate("curvature_energy", f"mean_{closure}", mean_args, dps)
+    coupling = evaluate("curvature_energy", f"coupling_{closure}", args, dps)
     return mean + coupling
 
 

@@ -16,6 +16,7 @@ from capsym.sections import PAPER
 
 __all__ = ["DERIVATIONS", "README", "render", "stale", "write"]
 
+
 def _root() -> Path:
     """The repository of an editable install, else the working directory."""
     here = Path(__file__).resolve().parents[1]

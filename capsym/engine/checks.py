@@ -135,10 +135,12 @@ def exact_integrals(expr: sp.Basic) -> sp.Basic:
 
 
 def _derivatives(expr: sp.Basic) -> sp.Basic:
-    """Evaluate derivatives and substitutions that were kept unevaluated so the record reads well."""
+    """Evaluate derivatives, substitutions and limits kept unevaluated so the record reads well."""
     if isinstance(expr, sp.MatrixBase):
         return expr.applyfunc(_derivatives)
-    return expr.replace(lambda e: isinstance(e, sp.Derivative | sp.Subs), lambda e: e.doit(deep=False))
+    return expr.replace(
+        lambda e: isinstance(e, sp.Derivative | sp.Subs | sp.Limit), lambda e: e.doit(deep=False)
+    )
 
 
 def _identity(lhs, rhs, **_):

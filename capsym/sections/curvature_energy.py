@@ -164,10 +164,17 @@ _ARGS = (("dc0", dc0), ("a", A), ("h", h_qp), ("alpha", alpha), ("gamma", GAMMA)
 
 NUMERIC = (
     Numeric(
-        "mean_curvature_energy",
+        "mean_pinned",
         "curved.trapping_energy",
         (("a", A), ("gamma", GAMMA), ("H0", H0)),
         fix={sp.Symbol(r"\Delta E_{planar}"): 0, dc0: 0},
+    ),
+    Numeric(
+        "mean_paper",
+        "curved.trapping_energy",
+        (("a", A), ("gamma", GAMMA), ("H0", H0)),
+        fix={sp.Symbol(r"\Delta E_{planar}"): 0, dc0: 0},
+        form="printed",
     ),
     Numeric("coupling_pinned", "curvature_energy.rotated", _ARGS, fix={E0: 0}),
     Numeric("coupling_paper", "curvature_energy.rotated", _ARGS, fix={E0: 0}, form="printed"),

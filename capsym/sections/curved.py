@@ -321,6 +321,72 @@ def pressure_work(d: Derivation):
     )
 
 
+@_curved("curved.mean_curvature_energy", title="Mean-curvature energy in an explicit fixed-pressure ensemble")
+def mean_curvature_energy(d: Derivation):
+    dp = sp.Symbol(r"\Delta p")  # p_vapour - p_liquid
+    height = sp.Function("h")(x, y)
+    density = GAMMA * (sp.diff(height, x) ** 2 + sp.diff(height, y) ** 2) / 2 + dp * height
+    d.premise(
+        sp.Symbol(r"\Omega"),
+        sp.Integral(density, x, y),
+        rule="grand potential at fixed pressures, up to constants: gamma times the small-slope area plus "
+        "(p_V - p_L) times the liquid volume (liquid below the interface z = h)",
+    )
+    euler = sp.euler_equations(density, height, (x, y))[0].lhs
+    host_xy = H0 * (x**2 + y**2) / 2
+    jump = d.solve(
+        sp.Eq(euler.subs(height, host_xy).doit(), 0),
+        dp,
+        rule="the host is stationary (Euler-Lagrange equation): Young-Laplace, p_V - p_L = 2 gamma H_0",
+    )
+    w = sp.Symbol("omega", real=True)  # height of the particle's (flat, thin) contact line
+    host = H0 * R**2 / 2
+    shift = d.premise(
+        sp.Symbol(r"\eta_0"),
+        (w - H0 * A**2 / 2) * sp.log(R / R_out) / sp.log(A / R_out),
+        rule="the axisymmetric disturbance when the particle sits at height omega: harmonic, omega - h_host "
+        "on the contact line, zero on the pinned outer circle",
+    )
+    d.step(laplacian_polar(shift, evaluate=False), 0, rule="eta_0 is harmonic")
+    d.step(shift.subs(R, A), w - host.subs(R, A), rule="eta_0 meets the contact line")
+    d.step(shift.subs(R, R_out), 0, rule="eta_0 vanishes on the outer circle")
+    outside = sp.Integral(
+        (GAMMA * (_dot(host, shift) + _dot(shift, shift) / 2) + jump * shift) * R,
+        (PHI, 0, 2 * sp.pi),
+        (R, A, R_out),
+    )
+    inside = sp.Integral(
+        (-GAMMA * _dot(host, host) / 2 + jump * (w - host)) * R, (PHI, 0, 2 * sp.pi), (R, 0, A)
+    )
+    soft = GAMMA * sp.pi * (w - H0 * A**2 / 2) ** 2 / sp.log(R_out / A)
+    value = GAMMA * sp.pi * A**4 * H0**2 / 4
+    total = d.step(
+        outside + inside,
+        value + soft,
+        rule="change of the grand potential: the interface outside the particle, and over the hole the host's "
+        "excess area removed and the liquid gained up to the particle",
+        by=Check.INTEGRAL,
+    )
+    energy = d.step(
+        sp.Limit(total, R_out, sp.oo), value, rule="R -> infinity: the height omega costs nothing"
+    )
+    return d.result(
+        sp.Symbol(r"\Delta \Omega_{H_0}"),
+        energy,
+        symbols=described(*_HOST[:1], among=energy),
+        conditions=(SMALL, "fixed pressures; a thin disk-like particle (its own volume does not change)"),
+        printed=-GAMMA * sp.pi * A**2 * 3 * A**2 * H0**2 / 4,
+        printed_tex=r"\Delta E = \Delta {E_{planar}} - {\gamma _{LV}}\pi {a^2}\left({\frac{{3{a^2}H_0^2}}{4} + \frac{{{h_{qp}}\Delta {c_0}}}{2}}\right),",
+        verdict=Verdict.SUBTLE,
+        differs_by=GAMMA * sp.pi * A**4 * H0**2,
+        reason="In an explicit fixed-pressure ensemble (grand potential gamma A + (p_V - p_L) V_liquid, whose "
+        "stationarity is Young-Laplace) the mean-curvature energy is +gamma pi a^4 H_0^2 / 4 for any particle "
+        "height: the hole's excess area (-1/4) plus the liquid gained under the particle (+1/2); the printed "
+        "-3/4 takes the pressure work with the opposite sign. At fixed volume the same holds for a large "
+        "interface (the displaced volume spreads over it at cost Delta p Delta V).",
+    )
+
+
 @_curved("curved.trapping_energy", title="Trapping energy on a curved interface", label="energy-221")
 def trapping_energy(d: Derivation):
     planar = sp.Symbol(r"\Delta E_{planar}")
@@ -328,7 +394,7 @@ def trapping_energy(d: Derivation):
     induced = d.use("curved.induced_term").rhs
     cross = d.use("curved.cross_term").rhs
     fifth = d.use("curved.fifth_term").rhs
-    work = d.use("curved.pressure_work").rhs
+    mean = d.use("curved.mean_curvature_energy").rhs
     d.premise(
         sp.Symbol(r"\Delta A_{LV,particle} - \Delta A_{LV,curved}"),
         sp.Symbol("A_1") + sp.Symbol("A_2") + sp.Symbol("A_3") + sp.Symbol("A_4") + sp.Symbol("A_5"),
@@ -336,11 +402,13 @@ def trapping_energy(d: Derivation):
         "and the wetting energies are unchanged from the planar case",
     )
     energy = d.step(
-        planar + GAMMA * (hole + induced + cross + fifth) + work,
+        planar + GAMMA * (hole.subs(H0, 0) + induced + cross + fifth) + mean,
         planar
-        - GAMMA * sp.pi * A**2 * (3 * A**2 * H0**2 / 4 + h_qp * dc0 * sp.cos(2 * alpha))
+        + GAMMA * sp.pi * A**4 * H0**2 / 4
+        - GAMMA * sp.pi * A**2 * h_qp * dc0 * sp.cos(2 * alpha)
         + GAMMA * sp.pi * dc0**2 * A**4 / 8,
-        rule="gather the terms",
+        rule="gather the terms; the mean-curvature parts of the hole and the pressure work are in the "
+        "fixed-pressure energy",
     )
     printed = planar - GAMMA * sp.pi * A**2 * (3 * A**2 * H0**2 / 4 + h_qp * dc0 / 2)
     return d.result(
@@ -350,13 +418,21 @@ def trapping_energy(d: Derivation):
             Symbol(planar, "trapping energy on the planar interface, eqs. p1 and p2", "J"),
             *described(*_HOST[:2], *_PARTICLE, among=energy),
         ),
-        conditions=(SMALL, "the far interface pinned to the host", "fixed pressure"),
+        conditions=(
+            SMALL,
+            "the far interface pinned to the host",
+            "fixed pressure",
+            "a thin disk-like particle",
+        ),
         printed=printed,
         printed_tex=r"\Delta E = \Delta {E_{planar}} - {\gamma _{LV}}\pi {a^2}\left({\frac{{3{a^2}H_0^2}}{4} + \frac{{{h_{qp}}\Delta {c_0}}}{2}}\right),",
         verdict=Verdict.SUBTLE,
         agrees_when={alpha: 0},
-        differs_by=-GAMMA * sp.pi * A**2 * h_qp * dc0 / 2 + GAMMA * sp.pi * dc0**2 * A**4 / 8,
+        differs_by=-GAMMA * sp.pi * A**2 * h_qp * dc0 / 2
+        + GAMMA * sp.pi * dc0**2 * A**4 / 8
+        + GAMMA * sp.pi * A**4 * H0**2,
         reason="With the fifth term closed consistently the coupling to the deviatoric curvature is "
         "-gamma pi a^2 h_qp Delta c_0 cos 2alpha, twice the printed value, and a flat pinned disk costs "
-        "+gamma pi Delta c_0^2 a^4 / 8; the printed form also takes alpha = 0.",
+        "+gamma pi Delta c_0^2 a^4 / 8; at fixed pressure the mean-curvature term is +gamma pi a^4 H_0^2 / 4, "
+        "not -3/4 (curved.mean_curvature_energy); the printed form also takes alpha = 0.",
     )
