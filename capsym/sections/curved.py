@@ -367,6 +367,15 @@ def mean_curvature_energy(d: Derivation):
         "excess area removed and the liquid gained up to the particle",
         by=Check.INTEGRAL,
     )
+    line_force = sp.Integral(GAMMA * sp.diff(host + shift, R).subs(R, A) * A, (PHI, 0, 2 * sp.pi))
+    d.step(
+        line_force - jump * sp.pi * A**2,
+        -sp.diff(total, w),
+        rule="check by mechanics: the vertical force on the particle, the contact-line tension (m_z = dh/dr) "
+        "plus the pressure jump on its face, is -dOmega/domega at every R; with the printed sign of the "
+        "pressure work the two would differ by 2 Delta p pi a^2",
+        by=Check.INTEGRAL,
+    )
     energy = d.step(
         sp.Limit(total, R_out, sp.oo), value, rule="R -> infinity: the height omega costs nothing"
     )
@@ -382,7 +391,8 @@ def mean_curvature_energy(d: Derivation):
         reason="In an explicit fixed-pressure ensemble (grand potential gamma A + (p_V - p_L) V_liquid, whose "
         "stationarity is Young-Laplace) the mean-curvature energy is +gamma pi a^4 H_0^2 / 4 for any particle "
         "height: the hole's excess area (-1/4) plus the liquid gained under the particle (+1/2); the printed "
-        "-3/4 takes the pressure work with the opposite sign. At fixed volume the same holds for a large "
+        "-3/4 takes the pressure work with the opposite sign, which would leave the particle a net vertical "
+        "force (contact-line tension plus pressure) at its equilibrium height. At fixed volume the same holds for a large "
         "interface (the displaced volume spreads over it at cost Delta p Delta V).",
     )
 
