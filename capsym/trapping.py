@@ -210,7 +210,8 @@ def pinned_trapping_energy(
 
     References
     ----------
-    Eqs. (p1), (p2); results ``planar.pinned_trapping_energy``, ``planar.pinned_hole``.
+    Eqs. (p1), (p2); results ``planar.pinned_trapping_energy``, ``planar.pinned_hole``,
+    ``planar.hole_shrinkage``.
     """
     if contact_line not in ("sphere", "circle"):
         raise ValueError(f"contact_line must be 'sphere' or 'circle'; got {contact_line!r}")
@@ -231,8 +232,9 @@ def pinned_trapping_energy(
         dps,
     )
     if contact_line == "circle":
-        # The circle's hole is pi a^2 sin^2(theta) exactly: remove the sphere's shrinkage.
-        energy = energy - distortion_energy(h, gamma, 2, dps=dps) / 2
+        # The circle's hole is pi a^2 sin^2(theta) exactly: no shrinkage to pay for.
+        shrinkage = {"h": (h, _REAL), "gamma": (gamma, _POSITIVE)}
+        energy = energy - evaluate("planar", "hole_shrinkage", shrinkage, dps)
     return energy
 
 

@@ -1,7 +1,6 @@
 """The command line: check, list, errata, and the freshness of generated files."""
 
 import json
-from pathlib import Path
 
 import pytest
 
@@ -55,20 +54,16 @@ def test_a_failing_step_makes_check_exit_nonzero(monkeypatch, capsys):
     assert "one is two" in capsys.readouterr().err
 
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
 def test_generated_numeric_modules_are_fresh(session):
     assert codegen.stale(session) == [], "run `capsym codegen` and commit"
 
 
-def test_generated_latex_is_fresh_and_deterministic(session, monkeypatch):
-    monkeypatch.chdir(ROOT)
+def test_generated_latex_is_fresh_and_deterministic(session):
     assert latex.stale(session=session) == [], "run `capsym latex` and commit"
     assert latex.render(session) == latex.render(Session())
 
 
 @pytest.mark.parametrize("cmd", [["latex", "--check"], ["codegen", "--check"]])
-def test_check_flags_pass_on_a_fresh_tree(cmd, monkeypatch):
-    monkeypatch.chdir(ROOT)
+def test_check_flags_pass_on_a_fresh_tree(cmd, monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)  # the generated files are found from the package, not the working directory
     assert main(cmd) == 0

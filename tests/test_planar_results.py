@@ -30,6 +30,7 @@ def closed(key):
         "planar.mode_force": sp.zeros(3, 1),
         "planar.mode_torque": sp.zeros(3, 1),
         "planar.pinned_hole": sp.pi * a**2 * sp.sin(P.theta_t) ** 2 - sp.pi * h**2 / 2,
+        "planar.hole_shrinkage": g * sp.pi * h**2 / 2,
         "planar.pinned_trapping_energy": -g
         * sp.pi
         * a**2
@@ -42,7 +43,8 @@ def closed(key):
 CLOSED = [
     "planar.wetted_area", "planar.hole_area", "planar.young", "planar.trapping_from_liquid", "planar.trapping_from_vapour",
     "planar.trapping_energy", "planar.distortion_energy", "planar.mode_energy", "planar.monopole_force",
-    "planar.dipole_torque", "planar.mode_force", "planar.mode_torque", "planar.pinned_hole", "planar.pinned_trapping_energy",
+    "planar.dipole_torque", "planar.mode_force", "planar.mode_torque", "planar.pinned_hole", "planar.hole_shrinkage",
+    "planar.pinned_trapping_energy",
 ]  # fmt: skip
 
 

@@ -43,11 +43,11 @@ def pinned_from_vapour(a, theta, gamma, h, theta0):
     return -4*numpy.pi*a**2*gamma*t0*(-t0 + 2*numpy.cos((1/2)*theta0)**2) + (3/2)*numpy.pi*gamma*h**2
 
 
-def pinned_hole(a, theta, h):
-    r"""Hole and wetted area of a sphere with an undulated contact line: the derived form of result 'planar.pinned_hole' (fixed: n = 2).
+def hole_shrinkage(h, gamma):
+    r"""Energy of the hole's shrinkage under an undulated contact line: the derived form of result 'planar.hole_shrinkage' (fixed: nothing).
 
-    Arguments, in order: a, theta, h."""
-    return numpy.pi*a**2*numpy.sin(theta)**2 - 1/2*numpy.pi*h**2
+    Arguments, in order: h, gamma."""
+    return (1/2)*numpy.pi*gamma*h**2
 
 
 def monopole_force(gamma, b0):

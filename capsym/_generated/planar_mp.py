@@ -43,11 +43,11 @@ def pinned_from_vapour_mp(a, theta, gamma, h, theta0):
     return -4*mpmath.pi*a**2*gamma*t0*(-t0 + 2*mpmath.cos((mpmath.mpf(1)/mpmath.mpf(2))*theta0)**2) + (mpmath.mpf(3)/mpmath.mpf(2))*mpmath.pi*gamma*h**2
 
 
-def pinned_hole_mp(a, theta, h):
-    r"""Hole and wetted area of a sphere with an undulated contact line: the derived form of result 'planar.pinned_hole' (fixed: n = 2).
+def hole_shrinkage_mp(h, gamma):
+    r"""Energy of the hole's shrinkage under an undulated contact line: the derived form of result 'planar.hole_shrinkage' (fixed: nothing).
 
-    Arguments, in order: a, theta, h."""
-    return mpmath.pi*a**2*mpmath.sin(theta)**2 - mpmath.mpf(1)/mpmath.mpf(2)*mpmath.pi*h**2
+    Arguments, in order: h, gamma."""
+    return (mpmath.mpf(1)/mpmath.mpf(2))*mpmath.pi*gamma*h**2
 
 
 def monopole_force_mp(gamma, b0):

@@ -338,6 +338,11 @@ def trapping_energy(d: Derivation):
 _h = h_fn(R, PHI)
 
 
+def _mode(order, cos_amplitude=A_n, sin_amplitude=B_n):
+    """The mode (a/r)^n (A_n cos n phi + B_n sin n phi): amplitudes are those at r = a."""
+    return (A / R) ** order * (cos_amplitude * sp.cos(order * PHI) + sin_amplitude * sp.sin(order * PHI))
+
+
 @_pinned_line("planar.multipoles", title="Multipole solution of Laplace's equation")
 def multipoles(d: Derivation):
     radial = sp.Function("R_n")(R)
@@ -482,7 +487,7 @@ def monopole_conormal(d: Derivation):
 
 @_pinned_line("planar.dipole_conormal", title="Conormal on the contact line of a dipole")
 def dipole_conormal(d: Derivation):
-    m = _on_contact_line(_conormal(d).subs(eps, 1), b1 * A / R * sp.cos(PHI))
+    m = _on_contact_line(_conormal(d).subs(eps, 1), _mode(1, b1, 0))
     return d.result(
         sp.Symbol(r"\mathbf{m}"),
         m,
@@ -496,7 +501,7 @@ def dipole_conormal(d: Derivation):
 
 @_pinned_line("planar.dipole_moment_arm", title="Moment R x m on the contact line of a dipole")
 def dipole_moment_arm(d: Derivation):
-    moment = _on_contact_line(_moment(d).subs(eps, 1), b1 * A / R * sp.cos(PHI))
+    moment = _on_contact_line(_moment(d).subs(eps, 1), _mode(1, b1, 0))
     return d.result(
         sp.Symbol(r"\mathbf{R} \times \mathbf{m}"),
         moment,
@@ -526,11 +531,6 @@ def monopole_force(d: Derivation):
         printed_tex=r"&= 2\pi {\gamma _{LV}}{b_0}{{\bf{e}}_z}.",
         verdict=Verdict.AGREES,
     )
-
-
-def _mode(order, cos_amplitude=A_n, sin_amplitude=B_n):
-    """The mode (a/r)^n (A_n cos n phi + B_n sin n phi): amplitudes are those at r = a."""
-    return (A / R) ** order * (cos_amplitude * sp.cos(order * PHI) + sin_amplitude * sp.sin(order * PHI))
 
 
 _MODE = (
@@ -689,6 +689,23 @@ def pinned_hole(d: Derivation):
     )
 
 
+@_pinned_line("planar.hole_shrinkage", title="Energy of the hole's shrinkage under an undulated contact line")
+def hole_shrinkage(d: Derivation):
+    hole = d.use("planar.pinned_hole").rhs
+    energy = d.step(
+        GAMMA * (hole.subs(h_qp, 0) - hole),
+        GAMMA * sp.pi * h_qp**2 / 2,
+        rule="the interface gains the area the hole loses against a contact line projecting onto a circle",
+    )
+    return d.result(
+        sp.Symbol(r"\Delta E_{hole}"),
+        energy,
+        symbols=described(Symbol(h_qp, "amplitude of the contact line's undulation", "m"), among=energy),
+        conditions=("|h_qp| << a",),
+        verdict=Verdict.NOT_PRINTED,
+    )
+
+
 def _pinned(d: Derivation, phase: str) -> sp.Expr:
     change = _attachment(d, phase)
     tensions = d.use("planar.young").rhs
@@ -760,7 +777,7 @@ NUMERIC = (
     Numeric("mode_energy", "planar.mode_energy", (("h", A_n), ("gamma", GAMMA), ("m", n)), fix={B_n: 0}),
     Numeric("pinned_from_liquid", "planar.pinned_trapping_energy", _PINNED),
     Numeric("pinned_from_vapour", "planar.pinned_trapping_from_vapour", _PINNED),
-    Numeric("pinned_hole", "planar.pinned_hole", (("a", A), ("theta", theta_t), ("h", h_qp)), fix={n: 2}),
+    Numeric("hole_shrinkage", "planar.hole_shrinkage", (("h", h_qp), ("gamma", GAMMA))),
     Numeric("monopole_force", "planar.monopole_force", (("gamma", GAMMA), ("b0", b0))),
     Numeric("dipole_torque", "planar.dipole_torque", (("a", A), ("gamma", GAMMA), ("b1", b1), ("d1", d1))),
 )

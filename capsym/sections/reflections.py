@@ -118,13 +118,18 @@ def far_field(d: Derivation):
     )
 
 
+def _curvature_term(far: sp.Expr) -> sp.Expr:
+    """The part of the far field quadratic in r_1: the neighbour's curvature."""
+    return sp.expand(far).coeff(r1, 2) * r1**2
+
+
 @_reflections(
     "reflections.reflected_field", title="The disturbance around particle 1 in its neighbour's field"
 )
 def reflected_field(d: Derivation):
     far = d.use("reflections.far_field").rhs
     host = d.step(
-        sp.Add(*[t for t in sp.Add.make_args(sp.expand(far)) if t.has(r1**2)]),
+        _curvature_term(far),
         3 * h2 * A**2 / r12**4 * r1**2 * sp.cos(2 * (phi1 + alpha2)),
         rule="particle 1 shifts (constant) and tilts (dipole) freely, so only the curvature term acts on it",
     )
@@ -159,7 +164,7 @@ def reflected_field(d: Derivation):
 )
 def neighbour_curvature(d: Derivation):
     far = d.use("reflections.far_field").rhs
-    term = sp.Add(*[t for t in sp.Add.make_args(sp.expand(far)) if t.has(r1**2)])
+    term = _curvature_term(far)
     cartesian = sp.re(
         sp.expand_complex(3 * h2 * A**2 / r12**4 * sp.exp(2 * sp.I * alpha2) * (x + sp.I * y) ** 2)
     )
@@ -211,7 +216,7 @@ def particle_energy(d: Derivation):
     E0 = sp.Symbol(r"\Delta E_0")
     coupling = sp.expand(d.use("curvature_energy.rotated").rhs - E0)
     far = d.use("reflections.far_field").rhs
-    term = sp.Add(*[t for t in sp.Add.make_args(sp.expand(far)) if t.has(r1**2)])
+    term = _curvature_term(far)
     curvature = 12 * h2 * A**2 / r12**4  # signed: a negative h_qp2 turns the saddle by 90 degrees
     d.step(
         term.subs({r1: R, phi1: PHI}),
