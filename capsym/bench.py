@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-__all__ = ["run"]
+__all__ = ["TABLES", "run"]
 
 
 def _best(fn, repeat=5) -> float:
@@ -195,13 +195,16 @@ def functions_table(points: int = 10**6, checked: int = 200) -> str:
     )
 
 
+#: name -> table(points), in the order ``capsym bench`` prints them
+TABLES = {
+    "check": lambda points: check_speed(),
+    "import": lambda points: import_speed(),
+    "numeric": numeric_speed,
+    "functions": functions_table,
+}
+
+
 def run(what: str = "all", points: int = 10**6) -> None:
-    parts = {
-        "check": check_speed,
-        "import": import_speed,
-        "numeric": lambda: numeric_speed(points),
-        "functions": lambda: functions_table(points),
-    }
-    for name, fn in parts.items():
+    for name, table in TABLES.items():
         if what in ("all", name):
-            print(fn(), end="\n\n", flush=True)
+            print(table(points), end="\n\n", flush=True)

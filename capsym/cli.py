@@ -186,10 +186,10 @@ def main(argv: list[str] | None = None) -> int:
         p = sub.add_parser(name, help=f"regenerate {what}")
         p.add_argument("--check", action="store_true", help="fail if the committed copy is stale")
         p.set_defaults(run=run)
+    from capsym.bench import TABLES
+
     p = sub.add_parser("bench", help="speed against error")
-    p.add_argument(
-        "what", nargs="?", default="all", choices=["all", "check", "import", "numeric", "functions"]
-    )
+    p.add_argument("what", nargs="?", default="all", choices=["all", *TABLES])
     p.add_argument("--points", type=int, default=10**6, help="points for the numeric benchmark")
     p.set_defaults(run=_bench)
     args = parser.parse_args(argv)

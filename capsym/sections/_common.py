@@ -15,6 +15,7 @@ __all__ = [
     "PHI",
     "A",
     "R",
+    "axisymmetric_curvatures",
     "cross",
     "described",
     "eps",
@@ -68,3 +69,13 @@ def laplacian_polar(f: sp.Expr, r: sp.Symbol = R, phi: sp.Symbol = PHI, evaluate
     return (
         d(r * d(f, r, evaluate=evaluate), r, evaluate=evaluate) / r + d(f, (phi, 2), evaluate=evaluate) / r**2
     )
+
+
+def axisymmetric_curvatures(h: sp.Expr, r: sp.Symbol) -> tuple[sp.Expr, sp.Expr]:
+    """Small-slope (mean, deviatoric) curvature of an axisymmetric surface z = h(r).
+
+    The principal curvatures are h'' (radial) and h'/r (azimuthal), so
+    H = (h'' + h'/r)/2 and dc0 = h'' - h'/r (radial minus azimuthal).
+    """
+    radial, azimuthal = sp.diff(h, r, 2), sp.diff(h, r) / r
+    return (radial + azimuthal) / 2, radial - azimuthal
