@@ -22,6 +22,11 @@ class Arg:
     def __init__(self, lo=-math.inf, hi=math.inf, *, lo_open=False, hi_open=False, integer=False):
         self.lo, self.hi, self.lo_open, self.hi_open, self.integer = lo, hi, lo_open, hi_open, integer
 
+    def admits(self, x: float) -> bool:
+        if not math.isfinite(x) or (x <= self.lo if self.lo_open else x < self.lo):
+            return False
+        return not (x >= self.hi if self.hi_open else x > self.hi) and (not self.integer or x == int(x))
+
     def describe(self) -> str:
         kind = "an integer" if self.integer else "a finite number"
         name = {math.pi: "pi", math.pi / 2: "pi/2"}
@@ -33,6 +38,10 @@ class Arg:
         return f"{kind} in {'(' if self.lo_open else '['}{lo}, {hi}{')' if self.hi_open else ']'}"
 
     def validate(self, name: str, value, mp: bool) -> np.ndarray:
+        if type(value) is float and not mp:  # the scalar fast path: no array is made
+            if self.admits(value):
+                return value
+            raise ValueError(f"{name} must be {self.describe()}; got {value}")
         if mp:
             import mpmath
 

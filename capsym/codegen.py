@@ -40,6 +40,8 @@ class Numeric:
     args: tuple[tuple[str, sp.Symbol], ...]
     fix: Mapping[sp.Symbol, sp.Basic] = field(default_factory=dict)
     form: str = "derived"
+    #: print the coefficients of the powers 0, 1, ... of this symbol (a polynomial result)
+    coefficients: sp.Symbol | None = None
 
 
 def compile_result(result: Result, spec: Numeric) -> tuple[str, str]:
@@ -48,6 +50,8 @@ def compile_result(result: Result, spec: Numeric) -> tuple[str, str]:
     if expr is None:
         raise ValueError(f"{result.key} has no {spec.form} form")
     expr = expr.subs(spec.fix)
+    if spec.coefficients is not None:
+        expr = sp.Matrix(sp.Poly(sp.expand(expr), spec.coefficients).all_coeffs()[::-1])
     plain = {s: sp.Symbol(name) for name, s in spec.args}
     expr = expr.xreplace(plain)
     unbound = expr.free_symbols - set(plain.values())

@@ -1,14 +1,31 @@
-"""Two particles with pinned quadrupoles on a planar interface: the pair energy.
+"""Two particles with pinned quadrupoles on a planar interface: energy, force and torque.
 
 Particles of contact-line radius ``a`` at centre distance ``r12``, with quadrupole
 amplitudes ``h1``, ``h2`` and orientations ``alpha1``, ``alpha2`` measured from the line of
-centres (counter-clockwise, both from the same axis).  Units: lengths in L, gamma in
-energy/L^2, energies in that energy unit; angles in radians.
+centres (from particle 1 to particle 2, counter-clockwise, both from the same axis):
+particle j's contact line carries h_j cos 2(phi_j - alpha_j), phi_j its polar angle about
+its own centre from that axis.  Units: lengths in L, gamma in energy/L^2, energies in that
+energy unit, forces in energy/L, torques in energy; angles in radians.
+
+Methods (``method=``):
+
+``"free"`` (default)
+    The exact solution for free particles: each contact line may also shift and tilt, the
+    tilts minimise the energy and neither particle carries a net vertical force
+    (``capsym.bipolar``).  This is the problem the method of reflections approximates.
+``"paper"``
+    The exact solution of the boundary-value problem as the review prints it (pinned
+    contact lines carrying the printed dipole terms; a bounded solution with a net force
+    allowed).  See the errata for where it departs from free particles.
+``"reflections"``
+    The far-field series of the method of reflections, -12 pi gamma a^4 h1 h2
+    cos 2(alpha1 + alpha2) / r12^4.
 
 References
 ----------
-The review's section "Pair interaction on planar interfaces", subsection "Method of
-reflections"; results ``reflections.*``.
+The review's section "Pair interaction on planar interfaces", subsections "Method of
+reflections" (results ``reflections.*``) and "Exact solution in bipolar coordinate"
+(results ``bipolar.*``).
 """
 
 from __future__ import annotations
@@ -17,7 +34,11 @@ import numpy as np
 
 from capsym._numeric import Arg, evaluate
 
-__all__ = ["reflections_energy"]
+__all__ = ["energy", "force", "reflections_energy", "solve", "torque"]
+
+_METHODS = ("free", "paper", "reflections")
+_EPS = np.finfo(float).eps
+_STEP = 1e-30  # complex step: relative to r12, and in radians for the orientations
 
 _DERIVED_ORDERS = 4  # the highest power of a/r12 derived so far
 
@@ -80,3 +101,125 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
     }
     energy = evaluate("reflections", "pair_energy_order4", args, dps)
     return energy if order == 4 else 0 * energy
+
+
+def _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
+    if method not in _METHODS:
+        raise ValueError(f"method must be one of {', '.join(map(repr, _METHODS))}; got {method!r}")
+    if isinstance(tol, bool) or not isinstance(tol, float | int) or not 1e-15 <= tol < 1:
+        raise ValueError(f"tol must be a number in [1e-15, 1); got {tol!r}")
+    positive, real = Arg(0.0, lo_open=True), Arg()
+    a = positive.validate("a", a, False)
+    r12 = positive.validate("r12", r12, False)
+    if np.any(np.asarray(r12) <= 2 * np.asarray(a)):
+        raise ValueError("r12 must exceed 2a: the particles overlap")
+    values = [
+        real.validate(n, v, False)
+        for n, v in (("h1", h1), ("h2", h2), ("alpha1", alpha1), ("alpha2", alpha2))
+    ]
+    return r12, a, *values, positive.validate("gamma", gamma, False)
+
+
+def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10):
+    """The exact pair problem solved: energy, its error estimate, tilts and offsets.
+
+    Parameters are those of :func:`energy` (``method`` "free" or "paper").  Returns a
+    :class:`capsym.bipolar.PairSolution` whose ``energy`` and ``error`` are in energy
+    units (gamma L^2), tilts dimensionless (slopes), offsets and heights in L.
+
+    Examples
+    --------
+    >>> sol = solve(100.0, a=1.0, h1=1.0, h2=1.0)
+    >>> float(sol.tilt1[0]), 2 / 100.0**3  # particle 1 tilts with its neighbour's slope
+    (2.00..., 2e-06)
+    """
+    from capsym import bipolar
+
+    if method == "reflections":
+        raise ValueError('solve needs an exact method, "free" or "paper"')
+    r12, a, h1, h2, alpha1, alpha2, gamma = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
+    sol = bipolar.solve(r12, a, h1, h2, alpha1, alpha2, free=method == "free", tol=tol)
+    g = np.broadcast_to(gamma, np.shape(sol.energy))
+    return bipolar.PairSolution(**{**vars(sol), "energy": g * sol.energy, "error": g * sol.error})
+
+
+def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
+    if method == "reflections":
+        e = -12 * np.pi * gamma * a**4 * h1 * h2 * np.cos(2 * (alpha1 + alpha2)) / r12**4
+        # the first neglected term of the free-particle series is O((a/r12)^4) smaller
+        return e, np.abs(e) * (a / np.real(r12)) ** 4, 0
+    from capsym import bipolar
+
+    e, err, modes = bipolar.interaction(r12, a, h1, h2, alpha1, alpha2, free=method == "free", tol=tol)
+    return gamma * e, gamma * err, modes
+
+
+def energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, error=False):
+    """Interaction energy Delta E = E(r12) - gamma pi (h1^2 + h2^2) of two pinned quadrupoles.
+
+    Parameters
+    ----------
+    r12 : array_like
+        Centre distance (L), > 2a.
+    a : array_like
+        Contact-line radius (L), > 0.
+    h1, h2 : array_like
+        Quadrupole amplitudes (L), any sign; zero is allowed.
+    alpha1, alpha2 : array_like
+        Orientations from the line of centres (rad).
+    gamma : array_like
+        Interfacial tension (energy/L^2), > 0.
+    method : {"free", "paper", "reflections"}
+        See the module docstring.
+    tol : float
+        Relative tolerance of the exact methods' series; the number of modes follows from
+        it and the gap (``capsym.bipolar.modes``).
+    error : bool
+        Also return the error estimate.
+
+    Returns
+    -------
+    ndarray or float (and its error estimate if ``error``)
+
+    Examples
+    --------
+    >>> import math
+    >>> e = energy(20.0, a=1.0, h1=0.1, h2=0.1)
+    >>> math.isclose(e, -12 * math.pi * 0.01 / 20.0**4, rel_tol=1e-3)  # the far field
+    True
+    """
+    args = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
+    e, err, _ = _interaction(*args, method, tol)
+    return (e, err) if error else e
+
+
+def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10):
+    """Force along the line of centres, -d(Delta E)/d r12 (energy/L; > 0 repels), and its error.
+
+    Computed by a complex step in r12 through the whole solution, so there is no
+    finite-difference error.  The truncated terms ~ m^3 e^{-4ms} change by 4m per unit of
+    s, so the error estimate is 4 M (energy error) ds/dr12, with s = arccosh(r12 / 2a).
+    """
+    r12, a, h1, h2, alpha1, alpha2, gamma = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
+    step = _STEP * np.asarray(r12, dtype=float)
+    e, err, modes = _interaction(r12 + 1j * step, a, h1, h2, alpha1, alpha2, gamma, method, tol)
+    f = -np.imag(e) / step
+    if method == "reflections":
+        return f, np.abs(f) * (np.asarray(a) / np.asarray(r12)) ** 4
+    half = np.asarray(r12) / (2 * np.asarray(a))
+    ds_dr = 1 / (2 * np.asarray(a) * np.sqrt((half - 1) * (half + 1)))
+    return f, 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f)
+
+
+def torque(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, particle=1):
+    """Torque on particle 1 or 2 about the vertical, -d(Delta E)/d alpha_j (energy), and its error."""
+    if particle not in (1, 2):
+        raise ValueError(f"particle must be 1 or 2; got {particle!r}")
+    r12, a, h1, h2, alpha1, alpha2, gamma = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
+    if particle == 1:
+        alpha1 = alpha1 + 1j * _STEP
+    else:
+        alpha2 = alpha2 + 1j * _STEP
+    e, err, _ = _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
+    t = -np.imag(e) / _STEP
+    return t, 2 * err + 4 * _EPS * np.abs(t)  # the data are linear in cos, sin 2 alpha_j

@@ -1,0 +1,311 @@
+"""The exact pair interaction of two pinned quadrupoles: a series in bipolar coordinates.
+
+Two disks of contact-line radius ``a`` at centre distance ``r12`` are the circles
+``v = -s`` and ``v = s`` of bipolar coordinates, ``cosh s = r12 / (2a)``.  With
+``q = exp(-s)`` and ``t = exp(i u)``, the polar angle about each centre is a Moebius
+function of ``t`` on its circle (result ``bipolar.contact_lines``), so the Fourier
+coefficients of the contact-line data in ``u`` are closed forms (``bipolar.fourier``):
+
+    e^{2 i phi_2} = sum_m B_m t^m,  B_m = q^{m-2} (1 - q^2) (m (1 - q^2) - (1 + q^2)),
+    e^{i phi_2}   = sum_m C_m t^m,  C_m = (1 - q^2) q^{m-1}            (m >= 1),
+
+and on particle 1 the same with ``t -> 1/t`` and a sign (-1)^n.  Each Fourier mode of
+the height solves Laplace's equation in the strip ``-s < v < s`` in closed form, and its
+Dirichlet energy is (``bipolar.mode_energy``)
+
+    D_m = (pi m / 2) [(f_m^2 + g_m^2) coth(2 m s) - 2 f_m g_m csch(2 m s)]
+
+for data ``f_m`` on particle 1 and ``g_m`` on particle 2.  The isolated particles' own
+energies are the same sums with coth and csch replaced by 1 and 0, so the interaction is
+computed from ``coth - 1 = 2 / expm1(4 m s)`` and ``csch`` directly: no difference of two
+O(gamma h^2) numbers is ever formed, and the far field is as accurate as the near field.
+
+Two formulations (see ``capsym.pair.solve``):
+
+``free``
+    Each particle is a free body: its contact line may shift (``c_j``) and tilt
+    (``p_j, q_j``).  No net vertical force on either particle (no ``v`` term in the
+    solution, i.e. no logarithm in either particle's field) and ``h -> 0`` at infinity fix
+    the shifts; the tilts minimise the excess area, which counts the shrinkage of the
+    tilted contact line's projection, ``pi a^2 (p^2 + q^2) / 2`` each.
+``paper``
+    The boundary-value problem as the review prints it: the contact lines carry the
+    quadrupoles and the printed dipole terms (eqs. pinned_c1, pinned_c2), the solution
+    ``A0 v + B0 + series`` is bounded (it tends to ``h(inf) = B0 + ...``, not to zero, and
+    ``A0`` is a net vertical force on each particle), and the energy is the two contour
+    integrals minus ``pi (h1^2 + h2^2)``.
+
+Truncation: every sum's terms decay like ``m^3 q^{4m}``; ``modes(s, tol)`` picks the
+number of modes from that rate, and the returned error estimate is the bound on the
+neglected tail plus the rounding of the terms kept.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+__all__ = ["PairSolution", "interaction", "modes", "solve"]
+
+_EPS = np.finfo(float).eps
+
+
+@dataclass(frozen=True)
+class PairSolution:
+    """The exact pair problem solved at each input point (arrays broadcast from the inputs).
+
+    Attributes
+    ----------
+    energy : ndarray
+        Interaction energy Delta E = E(r12) - gamma pi (h1^2 + h2^2) (energy units).
+    error : ndarray
+        Estimated bound on |error of energy| (truncation plus rounding).
+    modes : ndarray
+        Number of Fourier modes summed (0 where the far-field series gave the energy).
+    tilt1, tilt2 : ndarray, shape (..., 2)
+        Each contact line's slope (p_j, q_j): the line carries a (p_j cos phi_j +
+        q_j sin phi_j).  Free: the equilibrium tilt; paper: the printed dipole term / a.
+    offset1, offset2 : ndarray
+        Each contact line's mean height c_j relative to the interface at infinity
+        (length).  Free: from no net force and h -> 0 at infinity; paper: zero.
+    height_at_infinity : ndarray
+        The height the solution tends to far away, relative to the contact lines' mean
+        planes: zero for "free" by construction; B0 + sum ... for "paper".
+    force_balance : ndarray
+        The net vertical force on particle 2 divided by gamma, 2 pi A0 (length); zero for
+        "free" by construction.
+    """
+
+    energy: np.ndarray
+    error: np.ndarray
+    modes: np.ndarray
+    tilt1: np.ndarray
+    tilt2: np.ndarray
+    offset1: np.ndarray
+    offset2: np.ndarray
+    height_at_infinity: np.ndarray
+    force_balance: np.ndarray
+
+
+def strip_half_width(r12, a):
+    """s = arccosh(r12 / 2a), accurate near contact (written for complex steps too)."""
+    x = (r12 - 2 * a) / (2 * a)
+    return np.log1p(x + np.sqrt(x * (x + 2)))
+
+
+def modes(s, tol: float):
+    """Modes needed so the neglected tail of every sum is below ``tol`` of its first term.
+
+    The slowest sums (the csch couplings) have terms ~ m^3 q^{4m} = m^3 e^{-4 m s}; the
+    tail after M is below tol once 4 M s - 3 ln M >= ln(1/tol) + ln 8 (the 8 bounds the
+    geometric tail factor).  Two fixed-point steps solve for M, which is then rounded up to
+    one of a few levels (quarter octaves) so that a sweep of separations makes few groups.
+    """
+    target = math.log(8 / tol)
+    if isinstance(s, float):
+        m = max(target / (4 * s), 1.0)
+        for _ in range(2):
+            m = (target + 3 * math.log(m)) / (4 * s)
+        return math.ceil(2.0 ** (math.ceil(math.log2(max(m, 4.0)) * 4) / 4))
+    m = np.maximum(target / (4 * s), 1.0)
+    for _ in range(2):
+        m = (target + 3 * np.log(m)) / (4 * s)
+    level = np.ceil(np.log2(np.maximum(m, 4.0)) * 4) / 4
+    return np.ceil(2.0**level).astype(int)
+
+
+def _dot(x, y):
+    """Sum over the last axis of x y; vecdot conjugates, so complex steps take the slow road."""
+    return (x * y).sum(axis=-1) if np.iscomplexobj(x) else np.vecdot(x, y)
+
+
+def _sums(s, m):
+    """The six interaction sums over modes 1..M, the last kept term and the terms' size.
+
+    ``same`` weights m (coth(2ms) - 1) and ``cross`` weights m csch(2ms), both written with
+    e^{-ms} so that no term overflows or cancels at any s; B_m and C_m are the Fourier
+    coefficients of the module docstring.  Shapes: s (...,), m (M,); sums (..., 6) in the
+    order same BB, cross BB, same BC, cross BC, same CC, cross CC.
+    """
+    s = s[..., None]
+    q = np.exp(-s)
+    one_minus = -np.expm1(-2 * s)  # 1 - q^2, accurate near contact
+    e = np.exp(-m * s)  # q^m
+    cross = 2 * m * e * e / -np.expm1(-4 * m * s)
+    same = cross * e * e
+    c = one_minus / q * e
+    b = c / q * ((m - 1) - (m + 1) * q * q)  # m (1 - q^2) - (1 + q^2), exact at m = 1
+    bb, bc, cc = b * b, b * c, c * c
+    sums = [_dot(p, w) for p in (bb, bc, cc) for w in (same, cross)]
+    last = (bb[..., -1] + np.abs(bc[..., -1])) * cross[..., -1]
+    size = sum(np.abs(x) for x in sums) + 2 * _dot(np.abs(bc), cross)
+    return sums, last, size, b, c, e * e
+
+
+def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offsets: bool):
+    """Every output of ``solve`` at points sharing a mode count (s: shape (n,) or ())."""
+    pi = np.pi
+    m = np.arange(1.0, m_count + 1)
+    (ss_bb, sc_bb, ss_bc, sc_bc, ss_cc, sc_cc), last, size, b, c, decay = _sums(np.asarray(s), m)
+    q = np.exp(-s)
+    c1, s1, c2, s2 = np.cos(2 * alpha1), np.sin(2 * alpha1), np.cos(2 * alpha2), np.sin(2 * alpha2)
+    energy = 0.5 * pi * ss_bb * (h1 * h1 + h2 * h2) - pi * sc_bb * (c1 * c2 - s1 * s2) * h1 * h2
+    # linear coupling of the tilts (a p_j, a q_j) to the quadrupoles
+    lin_p = (pi * (sc_bc * c2 * h2 - ss_bc * c1 * h1), pi * (ss_bc * c2 * h2 - sc_bc * c1 * h1))
+    lin_q = (-pi * (ss_bc * s1 * h1 + sc_bc * s2 * h2), pi * (ss_bc * s2 * h2 + sc_bc * s1 * h1))
+    off = pi * sc_cc
+    if free:
+        # minimise 1/2 t K t + lin . t over the tilts: t = -K^{-1} lin, in two 2x2 blocks;
+        # the 2 pi on the diagonal is the own Dirichlet energy plus the projected-area cost
+        diag = pi * ss_cc + 2 * pi
+        det = diag * diag - off * off
+        tp = ((off * lin_p[1] - diag * lin_p[0]) / det, (off * lin_p[0] - diag * lin_p[1]) / det)
+        tq = (-(diag * lin_q[0] + off * lin_q[1]) / det, -(diag * lin_q[1] + off * lin_q[0]) / det)
+        energy = energy + 0.5 * (lin_p[0] * tp[0] + lin_p[1] * tp[1] + lin_q[0] * tq[0] + lin_q[1] * tq[1])
+    else:
+        # the printed dipoles (eqs. pinned_c1, pinned_c2) as a p_j; own energy, no tilt cost
+        dipole = 2 / (2 * np.cosh(s)) ** 3
+        tp = (-dipole * h2 * (c2 - s2), dipole * h1 * (c1 - s1))
+        tq = (0 * tp[0], 0 * tp[1])
+        diag = pi * ss_cc + pi
+        energy = energy + lin_p[0] * tp[0] + lin_p[1] * tp[1]
+        energy = energy + 0.5 * diag * (tp[0] ** 2 + tp[1] ** 2) + off * tp[0] * tp[1]
+    # u-means of the contact-line data (mode 0)
+    f0 = h1 * q * q * c1 + q * tp[0]
+    g0 = h2 * q * q * c2 - q * tp[1]
+    if not free:
+        energy = energy + pi * (g0 - f0) ** 2 / (2 * s)
+    ratio = np.exp(-4 * s) * (1 + 1 / m_count) ** 3  # bounds the ratio of successive terms
+    scale = pi * (np.abs(h1) + np.abs(h2)) ** 2
+    error = (np.abs(last) * ratio / (1 - ratio) + 8 * _EPS * np.abs(size)) * scale
+    error = error + 4 * _EPS * (np.abs(energy) + np.abs(pi * sc_bb * h1 * h2))  # rounding, angle factor too
+    if not offsets:
+        return energy, error
+    weight = np.sqrt(decay) / (1 + decay)  # 1 / (2 cosh m s)
+    # sum over m of the cosine coefficients on both lines / (2 cosh m s): h at u = v = 0
+    far = (h1 * c1 + h2 * c2) * _dot(b, weight) + (tp[1] - tp[0]) * _dot(c, weight)
+    if free:
+        # no net force: f0 + c1 = g0 + c2; and h(inf) = (f0 + c1) + far = 0
+        offset1, offset2 = -far - f0, -far - g0
+        at_infinity = balance = 0 * energy
+    else:
+        offset1 = offset2 = 0 * energy
+        at_infinity = (f0 + g0) / 2 + far
+        balance = pi * (g0 - f0) / s  # 2 pi A0
+    tilt1 = np.stack([tp[0], tq[0]], axis=-1) / np.asarray(a)[..., None]
+    tilt2 = np.stack([tp[1], tq[1]], axis=-1) / np.asarray(a)[..., None]
+    return energy, error, tilt1, tilt2, offset1, offset2, at_infinity, balance
+
+
+#: a / r12 at or below which free particles use the far-field series (bipolar.far_field_*):
+#: its first neglected term is then below 1e-16 of the energy, while the direct sums lose
+#: digits there to the cancellation of each particle's fixed image with its tilt relief
+FAR_FIELD = 0.05
+
+
+@cache
+def _far_coefficients():
+    from capsym._generated import bipolar as generated
+
+    # R and P are even in a / r12: keep the coefficients of eps^0, eps^2, ... for Horner
+    return generated.far_field_self_coefficients()[::2], generated.far_field_pair_coefficients()[::2]
+
+
+def far_field(r12, a, h1, h2, alpha1, alpha2):
+    """(Delta E / gamma, error) of free particles from the exact series in a / r12 (to ^26)."""
+    self_part, pair_part = _far_coefficients()
+    x = (a / r12) ** 2
+    r_sum = p_sum = 0 * x
+    for c_self, c_pair in zip(self_part[::-1], pair_part[::-1], strict=True):
+        r_sum, p_sum = r_sum * x + c_self, p_sum * x + c_pair
+    # cos 2 alpha1 cos 2 alpha2 - sin sin, not cos 2(alpha1 + alpha2): no rounding of the sum
+    angle = np.cos(2 * alpha1) * np.cos(2 * alpha2) - np.sin(2 * alpha1) * np.sin(2 * alpha2)
+    energy = (h1 * h1 + h2 * h2) * r_sum + h1 * h2 * angle * p_sum
+    # the coefficients grow by about 4 per power of x (convergence up to contact, x = 1/4):
+    # the first neglected term is about 4 x times the last kept one
+    last = (np.abs(h1 * h1 + h2 * h2) * abs(self_part[-1]) + np.abs(h1 * h2) * abs(pair_part[-1])) * np.abs(
+        x
+    ) ** 13
+    # rounding, including that of the angle factor, whose absolute error is ~eps
+    rounding = 4 * _EPS * (np.abs(energy) + np.abs(h1 * h2 * p_sum))
+    return energy, 2 * last * 4 * np.abs(x) / (1 - 4 * np.abs(x)) + rounding
+
+
+def _broadcast(*args):
+    arrays = np.broadcast_arrays(*(np.asarray(x) for x in args))
+    return arrays[0].shape, [x.ravel() for x in arrays]
+
+
+def _grouped(s, tol, compute, n_out):
+    """Evaluate ``compute(index, m_count)`` on the points grouped by their mode count."""
+    if s.size == 1:  # a scalar: numpy scalars, not 1-element arrays, are the fast path
+        count = modes(float(np.real(s[0])), tol)
+        return compute(0, int(count)), count
+    count = modes(np.real(s), tol)
+    out = None
+    for m_count in np.unique(count):
+        idx = np.flatnonzero(count == m_count)
+        parts = compute(idx, int(m_count))
+        if out is None:
+            out = [np.empty(s.shape + np.shape(p)[1:], np.result_type(p, s)) for p in parts[:n_out]]
+        for target, value in zip(out, parts, strict=True):
+            target[idx] = value
+    return out, count
+
+
+def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
+    """(Delta E / gamma, error estimate, modes): the fast path of ``solve``; inputs validated.
+
+    Works for complex r12 or alpha (the complex-step derivatives of ``capsym.pair``).
+    """
+    shape, (r12, a, h1, h2, alpha1, alpha2) = _broadcast(r12, a, h1, h2, alpha1, alpha2)
+    s = strip_half_width(r12, a)
+
+    def compute(i, m_count):
+        return _solve_bucket(s[i], h1[i], h2[i], alpha1[i], alpha2[i], a[i], free, m_count, False)
+
+    if free and np.all(np.real(a / r12) <= FAR_FIELD):
+        energy, error = far_field(r12, a, h1, h2, alpha1, alpha2)
+        return energy.reshape(shape), error.reshape(shape), np.zeros(shape, int)
+    (energy, error), count = _grouped(s, tol, compute, 2)
+    if free:
+        _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2)
+    return energy.reshape(shape), np.real(error).reshape(shape), np.reshape(count, shape)
+
+
+def _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2):
+    """Overwrite the far points' energy and error with the series (in place)."""
+    far = np.flatnonzero(np.real(a / r12) <= FAR_FIELD)
+    if far.size:
+        energy[far], error[far] = far_field(r12[far], a[far], h1[far], h2[far], alpha1[far], alpha2[far])
+        count[far] = 0
+
+
+def solve(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float) -> PairSolution:
+    """Solve the exact pair problem (gamma = 1); inputs validated and broadcastable."""
+    shape, (r12, a, h1, h2, alpha1, alpha2) = _broadcast(r12, a, h1, h2, alpha1, alpha2)
+    s = strip_half_width(r12, a)
+
+    def compute(i, m_count):
+        return _solve_bucket(s[i], h1[i], h2[i], alpha1[i], alpha2[i], a[i], free, m_count, True)
+
+    parts, count = _grouped(s, tol, compute, 8)
+    energy, error, tilt1, tilt2, offset1, offset2, at_infinity, balance = (np.array(p) for p in parts)
+    count = np.array(count).reshape(-1)
+    if free:
+        energy, error = energy.reshape(-1), error.reshape(-1)
+        _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2)
+    return PairSolution(
+        energy=energy.reshape(shape),
+        error=error.reshape(shape),
+        modes=np.reshape(count, shape),
+        tilt1=tilt1.reshape((*shape, 2)),
+        tilt2=tilt2.reshape((*shape, 2)),
+        offset1=offset1.reshape(shape),
+        offset2=offset2.reshape(shape),
+        height_at_infinity=at_infinity.reshape(shape),
+        force_balance=balance.reshape(shape),
+    )
