@@ -81,7 +81,8 @@ from capsym.pair import reflections_energy
 #     E_D = pi/2 sum_k sum_m m |G_km|^2 - pi sum_k sum_m m Re[G_km conj T_km],
 # where only m = 1, 2 enter (the data have no higher modes and m = 0 carries no flux).  The
 # first sum is the isolated particles' energy; the second, the interaction, is computed
-# directly, so Delta E carries no cancellation however far apart the particles are.
+# directly, so Delta E carries no cancellation however far apart the particles are (for
+# free particles ``solve_pair`` also avoids the cancellation of the minimisation over tilts).
 
 
 def translation(rho: float, modes: int) -> np.ndarray:
@@ -476,7 +477,9 @@ def test_free_minimum_is_force_and_torque_free(gap, angles):
     kw = {"h1": 0.8, "h2": 0.5, "alpha1": angles[0], "alpha2": angles[1]}
     sol = solve_pair(2 + gap, **kw)
     energy, tilts, offsets, _ = free_by_minimisation(2 + gap, modes=sol.modes, **kw)
-    assert energy == pytest.approx(sol.energy, rel=1e-11 if gap < 10 else 1e-9)
+    # the minimisation cancels the rho^6 self terms of the fixed-tilt energy against the
+    # relaxation, leaving rho^8: its rounding grows as (r12/a)^2 (seen where c = 0)
+    assert energy == pytest.approx(sol.energy, rel=1e-13 * (2 + gap) ** 2)
     np.testing.assert_allclose(tilts, sol.tilts, rtol=1e-11, atol=1e-15)
     np.testing.assert_allclose(offsets, sol.offsets, rtol=1e-11, atol=1e-15)
 
