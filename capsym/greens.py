@@ -193,7 +193,8 @@ class ParticleNearPost:
     phi_j = 2 pi j / N about the particle), ``heave`` and ``tilt`` the particle's rigid
     motion (solved or given), ``error`` a bound on the height error anywhere on the
     interface (the largest pinning residual on the contact line, by the maximum principle,
-    plus the Green's series truncation), and ``energy`` the capillary energy (see
+    plus the Green's series truncation, plus the change of heave and tilt from a solve with
+    about half the singularities), and ``energy`` the capillary energy (see
     :attr:`energy`) with ``energy_error`` its change from a solve with fewer singularities.
     """
 
@@ -309,23 +310,38 @@ def _single_layer(sol: ParticleNearPost, L, theta):
     return free + (reg @ (w * sol.sigma)).reshape(L.shape)
 
 
-def _solve(Rm, Rring, Hm, psi, a, L0, h_qp, alpha, gamma, N, tol_green, rigid):
+def _layer_matrix(Rm, Rring, a, L0, N, tol_green):
+    """The single layer from the N singularities to the N points: the free part exactly (a
+    circulant matrix), the regular part by the trapezoidal rule."""
     phi, Lj, thetaj = _nodes(N, a, L0)
-    slope = Rm * math.tan(psi)
-    host = Hm - slope * np.log(Lj / Rm)
-    data = h_qp * np.cos(2 * (phi - alpha))
-    w = 2 * np.pi * a / N
-    # The free single layer as a circulant matrix, and the regular part node to node.
     kernel = np.real(np.fft.ifft(_free_modes(N, a)))  # f(phi_k) = (1/N) sum_m lambda_m e^{i m phi_k}
     index = np.arange(N)
     free = kernel[(index[:, None] - index[None, :]) % N]
     Li, Ti, Lk, Tk = np.broadcast_arrays(Lj[:, None], thetaj[:, None], Lj[None, :], thetaj[None, :])
-    ratio = _largest_ratio(*_pair(Li, Lk), Rm, Rring)
-    terms = green_terms(ratio, tol_green, Rm, Rring)
+    terms = green_terms(_largest_ratio(*_pair(Li, Lk), Rm, Rring), tol_green, Rm, Rring)
     reg, _, _ = _green_parts(Li, Ti, Lk, Tk, Rm, Rring, 0.0, terms, regular=True)
-    single = free + w * reg
+    return phi, Lj, free + 2 * np.pi * a / N * reg, terms
+
+
+def _dirichlet(Rm, Rring, a, L0, values, N, tol_green=1e-16) -> ParticleNearPost:
+    """The harmonic field outside the particle, zero on the post and the ring, equal to
+    ``values(phi)`` on the contact line (a check of the layer on its own)."""
+    phi, _, single, terms = _layer_matrix(Rm, Rring, a, L0, N, tol_green)
+    sigma = np.linalg.solve(single, values(phi))
+    return ParticleNearPost(
+        Rm, Rring, 0.0, 0.0, a, L0, 0.0, 0.0, 1.0, N, terms, sigma, 0.0, (0.0, 0.0), 0.0, 0.0, 0.0
+    )
+
+
+def _solve(Rm, Rring, Hm, psi, a, L0, h_qp, alpha, N, tol_green, rigid):
+    phi, Lj, single, terms = _layer_matrix(Rm, Rring, a, L0, N, tol_green)
+    slope = Rm * math.tan(psi)
+    host = Hm - slope * np.log(Lj / Rm)
+    data = h_qp * np.cos(2 * (phi - alpha))
+    w = 2 * np.pi * a / N
     rows = [np.ones(N), a * np.cos(phi), a * np.sin(phi)]
     if rigid is None:
+        # Pinning at the N points; zero net strength and dipole: no force, no torque.
         matrix = np.zeros((N + 3, N + 3))
         matrix[:N, :N] = single
         for i, row in enumerate(rows):
@@ -360,7 +376,7 @@ def _energy(Rm, psi, a, L0, gamma, N, phi, sigma, tilt, slope, boundary):
 
 def _build(Rm, Rring, Hm, psi, a, L0, h_qp, alpha, gamma, N, tol_green, rigid):
     phi, sigma, heave, tilt, terms, slope = _solve(
-        Rm, Rring, Hm, psi, a, L0, h_qp, alpha, gamma, N, tol_green, rigid
+        Rm, Rring, Hm, psi, a, L0, h_qp, alpha, N, tol_green, rigid
     )
     _, Lj, _ = _nodes(N, a, L0)
     data = h_qp * np.cos(2 * (phi - alpha)) + heave + a * (tilt[0] * np.cos(phi) + tilt[1] * np.sin(phi))
@@ -474,16 +490,22 @@ def particle_near_post(
         N = int(_scalar("N", N, Arg(5, integer=True)))
         N += 1 - N % 2  # odd: no Nyquist mode
         coarse, _ = _build(*args, (N // 2) | 1, tol * scale * 1e-3, rigid)
-        sol, error = _build(*args, N, tol * scale * 1e-3, rigid)
-        return _finish(sol, error, coarse)
+        sol, residual = _build(*args, N, tol * scale * 1e-3, rigid)
+        return _finish(sol, residual, coarse)
     previous, N = None, 17
     while True:
-        sol, error = _build(*args, N, tol * scale * 1e-3, rigid)
-        if (error <= tol * scale and previous is not None) or N >= _N_MAX:
-            return _finish(sol, error, previous)
+        sol, residual = _build(*args, N, tol * scale * 1e-3, rigid)
+        if previous is not None:
+            sol = _finish(sol, residual, previous)
+            if sol.error <= tol * scale or N >= _N_MAX:
+                return sol
         previous, N = sol, 2 * N - 1
 
 
-def _finish(sol, error, coarse):
-    spread = abs(sol.energy - coarse.energy) if coarse is not None else math.inf
-    return ParticleNearPost(**{**sol.__dict__, "error": error, "energy_error": spread})
+def _finish(sol, residual, coarse):
+    """The error bound: the pinning residual bounds the error of the field for the particle's
+    heave and tilt (maximum principle); their own error is bounded by their change from a
+    coarser solve (the solve converges geometrically)."""
+    rigid = abs(sol.heave - coarse.heave) + sol.a * math.hypot(*np.subtract(sol.tilt, coarse.tilt))
+    spread = abs(sol.energy - coarse.energy)
+    return ParticleNearPost(**{**sol.__dict__, "error": residual + rigid, "energy_error": spread})
