@@ -195,12 +195,103 @@ def functions_table(points: int = 10**6, checked: int = 200) -> str:
     )
 
 
+def greens_table(points: int = 10**5) -> str:
+    """The annulus Green's function: remainder terms against error and time (split form and the
+    printed series truncated); the particle solver: singularities N against error and time."""
+    from capsym.greens import _largest_ratio, annulus_green, green_terms, particle_near_post
+
+    Rm, Rring = 1.0, 5.0
+    rng = np.random.default_rng(0)
+    L, Lp = rng.uniform(Rm, Rring, (2, points))
+    theta = rng.uniform(-np.pi, np.pi, points)
+    exact = annulus_green(L, theta, Lp, 0.0, Rm=Rm, Rring=Rring, terms=200)
+    less, greater = np.minimum(L, Lp), np.maximum(L, Lp)
+    rho = Rring / Rm
+
+    def printed(terms):  # the mode series as printed (primes restored), no closed forms
+        out = np.log(less / Rm) * np.log(Rring / greater) / (2 * np.pi * np.log(rho))
+        for n in range(1, terms + 1):
+            ratios = (
+                less / greater,
+                less * greater / Rring**2,
+                Rm**2 / (less * greater),
+                Rm**2 * greater / (Rring**2 * less),
+            )
+            c = (ratios[0] ** n - ratios[1] ** n - ratios[2] ** n + ratios[3] ** n) / (1 - rho ** (-2 * n))
+            out = out + c * np.cos(n * theta) / (2 * np.pi * n)
+        return out
+
+    rows, errors = [], []
+    for terms in (0, 2, 4, 8, 16, 32):
+        seconds = _best(
+            lambda t=terms: annulus_green(L, theta, Lp, 0.0, Rm=Rm, Rring=Rring, terms=t), repeat=3
+        )
+        err = float(np.max(np.abs(annulus_green(L, theta, Lp, 0.0, Rm=Rm, Rring=Rring, terms=terms) - exact)))
+        raw = float(np.max(np.abs(printed(terms) - exact)))
+        errors.append(err)
+        rows.append([str(terms), f"{err:.1e}", f"{raw:.1e}", f"{seconds / points * 1e9:.0f} ns"])
+    rate = np.polyfit([0, 2, 4, 8], np.log(np.maximum(errors[:4], 1e-300)), 1)[0]
+    rule = green_terms(_largest_ratio(less, greater, Rm, Rring), 1e-15, Rm, Rring)
+    first = _table(
+        [
+            f"G, Rring/Rm = {rho:g}, {points} random pairs: terms",
+            "max error, logs summed",
+            "max error, printed series",
+            "time per pair",
+        ],
+        rows,
+    )
+    first += (
+        f"\n\nError of the split form falls as exp({rate:.2f} n) (bound: (Rm/Rring)^n = exp({-math.log(rho):.2f} n)); "
+        f"the tolerance rule picks {rule} terms for 1e-15."
+    )
+    base = {"Rm": 1.0, "Rring": 20.0, "a": 0.1, "h_qp": 1e-3, "psi": 0.2}
+    blocks = [first]
+    for label, L0 in (("L0 = 3 (gap 19 a)", 3.0), ("L0 = 1.11 (gap a/10)", 1.11)):
+        reference = particle_near_post(**base, L0=L0, N=513)
+        r = np.linspace(base["a"], 3 * base["a"], 12)
+        phi = np.linspace(0, 2 * np.pi, 12)
+        X, Y = L0 + r[:, None] * np.cos(phi), r[:, None] * np.sin(phi)
+        Lq, Tq = np.hypot(X, Y), np.arctan2(Y, X)
+        want = reference.height(Lq, Tq, fill=np.nan)
+        rows = []
+        for N in (9, 17, 33, 65, 129, 257):
+            seconds = _best(lambda N=N, L0=L0: particle_near_post(**base, L0=L0, N=N), repeat=1)
+            s = particle_near_post(**base, L0=L0, N=N)
+            err = float(np.nanmax(np.abs(s.height(Lq, Tq, fill=np.nan) - want)))
+            rows.append(
+                [
+                    str(N),
+                    f"{err / 1e-3:.1e}",
+                    f"{s.error / 1e-3:.1e}",
+                    f"{abs(s.energy / reference.energy - 1):.1e}",
+                    f"{seconds * 1e3:.0f} ms",
+                ]
+            )
+        chosen = particle_near_post(**base, L0=L0, tol=1e-10)
+        blocks.append(
+            _table(
+                [
+                    f"solver, {label}: N",
+                    "height error / h_qp",
+                    "error bound / h_qp",
+                    "energy rel. error",
+                    "time (two solves)",
+                ],
+                rows,
+            )
+            + f"\n\nWith tol = 1e-10 the adaptive rule picks N = {chosen.N} (bound {chosen.error / 1e-3:.1e} h_qp)."
+        )
+    return "\n\n".join(blocks)
+
+
 #: name -> table(points), in the order ``capsym bench`` prints them
 TABLES = {
     "check": lambda points: check_speed(),
     "import": lambda points: import_speed(),
     "numeric": numeric_speed,
     "functions": functions_table,
+    "greens": greens_table,
 }
 
 

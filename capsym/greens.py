@@ -42,6 +42,7 @@ __all__ = ["ParticleNearPost", "annulus_green", "green_terms", "particle_near_po
 _FINITE = Arg()
 _POSITIVE = Arg(0.0, lo_open=True)
 _CHUNK = 2**20  # array elements per block of the remainder series
+_ROUNDING = 16 * np.finfo(float).eps  # float64 floor of heights of this size
 _N_MAX = 1025  # the adaptive solve stops here and reports its error bound
 
 
@@ -178,7 +179,7 @@ def annulus_green(L, theta, Lp, thetap, *, Rm, Rring, tol=1e-15, terms=None, err
     same = (L == Lp) & (np.cos(theta - thetap) == 1)
     value = np.where(same, np.inf, value)
     if np.ndim(value) == 0:
-        value, bound = value[()], bound[()]
+        value, bound = float(value), float(bound)
     return (value, bound) if error else value
 
 
@@ -256,13 +257,14 @@ class ParticleNearPost:
             )
         out = np.full(L.shape, np.nan if fill is None else float(fill))
         out[ok] = _single_layer(self, L[ok], theta[ok])
-        return out[()] if out.ndim == 0 else out
+        return float(out) if out.ndim == 0 else out
 
     def height(self, L, theta, *, fill=None):
         """The interface height h = h_host + eta at (L, theta); see :meth:`disturbance`."""
         eta = self.disturbance(L, theta, fill=fill)
         host = self.host(np.clip(L, self.Rm, self.Rring), theta)
-        return host + eta
+        out = host + eta
+        return float(out) if np.ndim(out) == 0 else out
 
     def curvature_part(self) -> float:
         """energy - distortion_energy: what eq. energy-22 describes (capsym.curvature.curvature_energy)."""
@@ -381,7 +383,7 @@ def _build(Rm, Rring, Hm, psi, a, L0, h_qp, alpha, gamma, N, tol_green, rigid):
     _, Lj, _ = _nodes(N, a, L0)
     data = h_qp * np.cos(2 * (phi - alpha)) + heave + a * (tilt[0] * np.cos(phi) + tilt[1] * np.sin(phi))
     eta = data - (Hm - slope * np.log(Lj / Rm))
-    energy = _energy(Rm, psi, a, L0, gamma, N, phi, sigma, tilt, slope, eta)
+    energy = float(_energy(Rm, psi, a, L0, gamma, N, phi, sigma, tilt, slope, eta))
     sol = ParticleNearPost(
         Rm, Rring, Hm, psi, a, L0, h_qp, alpha, gamma, N, terms, sigma, heave, tilt, 0.0, energy, 0.0
     )
@@ -394,7 +396,8 @@ def _build(Rm, Rring, Hm, psi, a, L0, h_qp, alpha, gamma, N, tol_green, rigid):
     got = _single_layer(sol, Lc, Tc) + Hm - slope * np.log(Lc / Rm)
     residual = float(np.max(np.abs(got - wanted)))
     series = tol_green * float(np.sum(np.abs(sigma)) * 2 * np.pi * a / N)
-    return sol, residual + series
+    rounding = _ROUNDING * float(np.max(np.abs(wanted)) + np.max(np.abs(got - wanted + wanted)))
+    return sol, residual + series + rounding
 
 
 def particle_near_post(
@@ -508,4 +511,6 @@ def _finish(sol, residual, coarse):
     coarser solve (the solve converges geometrically)."""
     rigid = abs(sol.heave - coarse.heave) + sol.a * math.hypot(*np.subtract(sol.tilt, coarse.tilt))
     spread = abs(sol.energy - coarse.energy)
-    return ParticleNearPost(**{**sol.__dict__, "error": residual + rigid, "energy_error": spread})
+    return ParticleNearPost(
+        **{**sol.__dict__, "error": float(residual + rigid), "energy_error": float(spread)}
+    )

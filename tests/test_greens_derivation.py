@@ -1,0 +1,76 @@
+"""The derived Green's function and its printed form, symbolically; the generated numeric
+pieces against their mpmath twins."""
+
+import mpmath
+import numpy as np
+import sympy as sp
+
+from capsym._generated import greens as gen
+from capsym._generated import greens_mp as gen_mp
+from capsym.engine import Verdict, is_zero
+from capsym.sections import greens as g
+
+
+def test_the_derived_modes_vanish_on_both_circles_and_the_printed_ones_do_not(session):
+    r = session.derive("greens.annulus_green")
+    assert r.verdict is Verdict.TYPO
+    below = {g.Lless: g.L, g.Lgreater: g.Lp}
+    derived = sum(r.rhs).subs(below).subs(g.L, g.Rm)
+    printed = sum(r.printed).subs(below).subs(g.L, g.Rm)
+    assert is_zero(derived)
+    value = printed.subs({g.Lp: 3, g.Rm: 1, g.Rring: 5, g.n: 2, g.theta: 0, g.thetap: 0})
+    assert abs(float(value)) > 1e-3  # as printed, G is not zero on the post
+
+
+def test_the_printed_zero_mode_with_its_prime_restored_is_the_derived_one(session):
+    r = session.derive("greens.annulus_green")
+    assert not is_zero(r.printed[0] - r.rhs[0])
+    restored = r.printed[0].xreplace({sp.log(g.L / g.Rring): sp.log(g.Lp / g.Rring)})
+    assert is_zero(restored - r.rhs[0])
+    for subs in ({g.Lless: g.L, g.Lgreater: g.Lp}, {g.Lless: g.Lp, g.Lgreater: g.L}):
+        assert is_zero(
+            r.rhs[1].subs(subs)
+            - g._mode(subs[g.Lless], subs[g.Lgreater]) * sp.cos(g.n * (g.theta - g.thetap))
+        )
+
+
+def test_the_printed_representation_turns_a_constant_height_negative(session):
+    r = session.derive("greens.representation")
+    assert r.verdict is Verdict.TYPO
+    assert r.label == "bi-eq"
+
+
+def test_log_series_numerically():
+    t, x = 0.7, 1.1
+    closed = float(session_free_log(t, x))
+    series = mpmath.nsum(lambda k: t**k * mpmath.cos(k * x) / k, [1, mpmath.inf])
+    assert abs(closed - float(series)) < 1e-14
+
+
+def session_free_log(t, x):
+    return (-sp.log((1 - t) ** 2 + 4 * t * sp.sin(x / 2) ** 2) / 2).evalf(30)
+
+
+def test_generated_numpy_and_mpmath_agree():
+    rng = np.random.default_rng(0)
+    Rm, Rring = 1.0, 7.0
+    L = rng.uniform(Rm, Rring, (2, 20))
+    less, greater = L.min(axis=0), L.max(axis=0)
+    dtheta = rng.uniform(-3, 3, 20)
+    n = rng.integers(1, 30, 20).astype(float)
+    for name, args in (
+        ("regular_closed", (less, greater, dtheta, Rm, Rring)),
+        ("green_closed", (less, greater, dtheta, Rm, Rring)),
+        ("remainder_coefficient", (n, less, greater, Rm, Rring)),
+    ):
+        fast = getattr(gen, name)(*args)
+        with mpmath.workdps(40):
+            slow = [
+                float(
+                    getattr(gen_mp, f"{name}_mp")(
+                        *(mpmath.mpf(float(np.broadcast_to(a, (20,))[i])) for a in args)
+                    )
+                )
+                for i in range(20)
+            ]
+        np.testing.assert_allclose(fast, slow, rtol=1e-13, atol=1e-15)
