@@ -40,7 +40,7 @@ class Arg:
     def validate(self, name: str, value, mp: bool) -> np.ndarray:
         if type(value) is float and not mp:  # the scalar fast path: no array is made
             if self.admits(value):
-                return value
+                return np.float64(value)
             raise ValueError(f"{name} must be {self.describe()}; got {value}")
         if mp:
             import mpmath

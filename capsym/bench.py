@@ -285,6 +285,71 @@ def greens_table(points: int = 10**5) -> str:
     return "\n\n".join(blocks)
 
 
+def pair_table(points: int = 10**4, figure: str | None = "capsym-bench-pair.png") -> str:
+    """The exact pair solver: modes, error against mpmath, time per call, by gap and method."""
+    from capsym import bipolar, pair
+
+    kw = {"a": 1.0, "h1": 1.0, "h2": 0.7, "alpha1": 0.3, "alpha2": 0.2}
+    rows, curves = [], {}
+    for gap in (1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1e3):
+        r12 = 2.0 + gap
+        for method in ("free", "paper", "reflections"):
+            e, err = pair.energy(r12, method=method, error=True, **kw)
+            ref = bipolar.interaction_mp(r12, 1, 1.0, 0.7, 0.3, 0.2, free=method != "paper", dps=40)
+            actual = abs(e - float(ref)) / abs(float(ref))
+            seconds = _best(lambda r12=r12, method=method: pair.energy(r12, method=method, **kw), repeat=200)
+            modes = "series" if method == "reflections" else str(pair.solve(r12, method=method, **kw).modes)
+            if method == "free" and modes == "0":
+                modes = "far series"
+            rows.append(
+                [
+                    f"{gap:g}",
+                    method,
+                    modes,
+                    f"{actual:.1e}",
+                    f"{float(err) / abs(float(ref)):.1e}",
+                    f"{seconds * 1e6:.0f}",
+                ]
+            )
+            curves.setdefault(method, []).append((gap, actual, seconds))
+    r12 = 2 + np.geomspace(1e-3, 1e3, points)
+    vector = _best(lambda: pair.energy(r12, **kw), repeat=5)
+    table = _table(
+        [
+            "gap (r12-2a)/a",
+            "method",
+            "modes",
+            "error vs mpmath (rel.)",
+            "estimate (rel.)",
+            "us per scalar call",
+        ],
+        rows,
+    )
+    note = (
+        f"\n\n{points} separations (gaps 1e-3 to 1e3, free) in one vectorised call: {vector * 1e3:.1f} ms. "
+        "Errors of 'reflections' are those of the far-field approximation against the free exact solution."
+    )
+    if figure:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.5))
+        for method, values in curves.items():
+            gaps, errors, times = zip(*values, strict=True)
+            left.loglog(gaps, np.maximum(errors, 1e-17), "o-", label=method)
+            right.semilogx(gaps, np.array(times) * 1e6, "o-", label=method)
+        left.set(xlabel="gap (r12 - 2a)/a", ylabel="relative error vs mpmath")
+        right.set(xlabel="gap (r12 - 2a)/a", ylabel="time per scalar call (us)")
+        left.legend()
+        fig.tight_layout()
+        fig.savefig(figure, dpi=120)
+        plt.close(fig)
+        note += f" Figure: {figure}."
+    return table + note
+
+
 #: name -> table(points), in the order ``capsym bench`` prints them
 TABLES = {
     "check": lambda points: check_speed(),
@@ -292,6 +357,7 @@ TABLES = {
     "numeric": numeric_speed,
     "functions": functions_table,
     "greens": greens_table,
+    "pair": lambda points: pair_table(min(points, 10**4)),
 }
 
 

@@ -48,7 +48,7 @@ from functools import cache
 
 import numpy as np
 
-__all__ = ["PairSolution", "interaction", "modes", "solve"]
+__all__ = ["PairSolution", "far_field", "interaction", "interaction_mp", "modes", "solve"]
 
 _EPS = np.finfo(float).eps
 
@@ -309,3 +309,49 @@ def solve(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float) -> PairSolu
         height_at_infinity=at_infinity.reshape(shape),
         force_balance=balance.reshape(shape),
     )
+
+
+def interaction_mp(r12, a, h1, h2, alpha1, alpha2, *, free: bool, dps: int = 50):
+    """Delta E / gamma by the same series in mpmath at ``dps`` digits: the reference.
+
+    Summed until the terms fall below 10^-dps of the leading sum; no truncation
+    rule, no far-field series, no float64 rounding.
+    """
+    import mpmath as mp
+
+    with mp.workdps(dps):
+        r12, a = mp.mpf(r12), mp.mpf(a)
+        s = mp.acosh(r12 / (2 * a))
+        q = mp.exp(-s)
+        h1, h2, alpha1, alpha2 = (mp.mpf(x) for x in (h1, h2, alpha1, alpha2))
+        sums = dict.fromkeys(("bbs", "bbc", "bcs", "bcc", "ccs", "ccc"), mp.mpf(0))
+        m = 1
+        while True:
+            b = q ** (m - 2) * (1 - q**2) * (m * (1 - q**2) - (1 + q**2))
+            c = (1 - q**2) * q ** (m - 1)
+            cross, same = m / mp.sinh(2 * m * s), m * (mp.coth(2 * m * s) - 1)
+            terms = {"bb": b * b, "bc": b * c, "cc": c * c}
+            for k, v in terms.items():
+                sums[k + "s"] += v * same
+                sums[k + "c"] += v * cross
+            if abs(terms["bb"] * cross) < mp.mpf(10) ** (-dps) * abs(sums["bbc"]) and m > 5:
+                break
+            m += 1
+        c1, s1, c2, s2 = mp.cos(2 * alpha1), mp.sin(2 * alpha1), mp.cos(2 * alpha2), mp.sin(2 * alpha2)
+        pi = mp.pi
+        e = pi / 2 * sums["bbs"] * (h1**2 + h2**2) - pi * sums["bbc"] * (c1 * c2 - s1 * s2) * h1 * h2
+        bs, bc = sums["bcs"], sums["bcc"]
+        lin_p = mp.matrix([pi * (bc * c2 * h2 - bs * c1 * h1), pi * (bs * c2 * h2 - bc * c1 * h1)])
+        lin_q = mp.matrix([-pi * (bs * s1 * h1 + bc * s2 * h2), pi * (bs * s2 * h2 + bc * s1 * h1)])
+        if free:
+            diag, off = pi * sums["ccs"] + 2 * pi, pi * sums["ccc"]
+            kp = mp.matrix([[diag, off], [off, diag]])
+            kq = mp.matrix([[diag, -off], [-off, diag]])
+            tp, tq = -mp.lu_solve(kp, lin_p), -mp.lu_solve(kq, lin_q)
+            return +(e + (lin_p.T * tp)[0] / 2 + (lin_q.T * tq)[0] / 2)
+        dipole = 2 * a**3 / r12**3
+        tp = mp.matrix([-dipole * h2 * (c2 - s2), dipole * h1 * (c1 - s1)])
+        diag, off = pi * sums["ccs"] + pi, pi * sums["ccc"]
+        e += (lin_p.T * tp)[0] + diag * (tp[0] ** 2 + tp[1] ** 2) / 2 + off * tp[0] * tp[1]
+        f0, g0 = h1 * q**2 * c1 + q * tp[0], h2 * q**2 * c2 - q * tp[1]
+        return +(e + pi * (g0 - f0) ** 2 / (2 * s))

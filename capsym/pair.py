@@ -40,15 +40,22 @@ _METHODS = ("free", "paper", "reflections")
 _EPS = np.finfo(float).eps
 _STEP = 1e-30  # complex step: relative to r12, and in radians for the orientations
 
-_DERIVED_ORDERS = 4  # the highest power of a/r12 derived so far
+_DERIVED_ORDERS = 26  # the exact far-field series (bipolar.far_field_*) is derived to (a/r12)^26
 
 
 def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, order=4, dps=None):
-    """Pair energy in the far field, by the method of reflections, to (a/r12)^order.
+    """Pair energy of free particles in the far field, as a series in a/r12 to (a/r12)^order.
 
-    To order 4: -12 pi gamma a^4 h1 h2 cos 2(alpha1 + alpha2) / r12^4.  Lower orders
-    vanish: the neighbour's field adds a constant and a tilt at each particle, which free
-    particles absorb by shifting and tilting at no cost at these orders.
+    To order 4 (the method of reflections, the paper's result):
+    -12 pi gamma a^4 h1 h2 cos 2(alpha1 + alpha2) / r12^4.  Lower orders vanish: the
+    neighbour's field adds a constant and a tilt at each particle, which free particles
+    absorb by shifting and tilting.  Higher orders are the exact asymptotic series of the
+    free-particle solution (results ``bipolar.far_field_self`` and ``bipolar.far_field_pair``):
+
+        Delta E / (pi gamma) = (h1^2 + h2^2) (18 e^8 + 48 e^10 + 100 e^12 + ...)
+                               + h1 h2 cos 2(alpha1 + alpha2) (-12 e^4 - 108 e^12 - ...),
+
+    e = a / r12, with exact integer coefficients to e^26.
 
     Parameters
     ----------
@@ -63,15 +70,16 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
     gamma : array_like
         Interfacial tension, > 0.
     order : int
-        Highest power of a/r12 kept; orders above 4 are not derived yet and raise.
+        Highest power of a/r12 kept, 0 to 26.
     dps : int, optional
         Evaluate in mpmath at this many digits.
 
     Returns
     -------
     float or ndarray
-        The interaction energy; its relative error is O((a/r12)^2) at order 4 (the next
-        terms of the series are not derived yet).
+        The interaction energy.  At order 4 its relative error is O((a/r12)^4) when
+        cos 2(alpha1 + alpha2) is not small (the next term is 18 pi gamma (h1^2 + h2^2)
+        (a/r12)^8); the series converges for r12 > 2a, slowly near contact.
 
     Examples
     --------
@@ -79,12 +87,15 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
     >>> e = reflections_energy(10.0, a=1.0, h1=0.1, h2=0.1)
     >>> math.isclose(e, -12 * math.pi * 0.01 / 10**4)
     True
+    >>> e8 = reflections_energy(10.0, a=1.0, h1=0.1, h2=0.1, order=8)
+    >>> math.isclose(e8 - e, 18 * math.pi * 0.02 / 10**8)
+    True
     """
     if isinstance(order, bool) or not isinstance(order, int | np.integer) or order < 0:
         raise ValueError(f"order must be a non-negative integer; got {order!r}")
     if order > _DERIVED_ORDERS:
         raise ValueError(
-            f"order must be <= {_DERIVED_ORDERS}: higher orders of the reflections series are not derived yet"
+            f"order must be <= {_DERIVED_ORDERS}: the series is derived to (a/r12)^{_DERIVED_ORDERS}"
         )
     a_arr = Arg(0.0, lo_open=True).validate("a", a, dps is not None)
     r = Arg(0.0, lo_open=True).validate("r12", r12, dps is not None)
@@ -100,7 +111,48 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
         "gamma": (gamma, Arg(0.0, lo_open=True)),
     }
     energy = evaluate("reflections", "pair_energy_order4", args, dps)
-    return energy if order == 4 else 0 * energy
+    if order < 4:
+        return 0 * energy
+    if order == 4:
+        return energy
+    return _series(order, **{k: v for k, (v, _) in args.items()}, dps=dps)
+
+
+def _series(order, *, r12, a, h1, h2, alpha1, alpha2, gamma, dps):
+    """The far-field series to (a/r12)^order, in float64 or at dps digits."""
+    from capsym._generated import bipolar as generated
+
+    if dps is None:
+        self_c, pair_c = generated.far_field_self_coefficients(), generated.far_field_pair_coefficients()
+        eps = np.asarray(a, float) / np.asarray(r12, float)
+        cos, h1, h2, gamma = np.cos, np.asarray(h1, float), np.asarray(h2, float), np.asarray(gamma, float)
+        angle = cos(2 * np.asarray(alpha1, float)) * cos(2 * np.asarray(alpha2, float)) - np.sin(
+            2 * np.asarray(alpha1, float)
+        ) * np.sin(2 * np.asarray(alpha2, float))
+        r_sum = sum(self_c[k] * eps**k for k in range(order + 1))
+        p_sum = sum(pair_c[k] * eps**k for k in range(order + 1))
+        out = gamma * ((h1 * h1 + h2 * h2) * r_sum + h1 * h2 * angle * p_sum)
+        return out[()] if np.ndim(out) == 0 else out
+    import mpmath
+
+    from capsym._generated import bipolar_mp as generated_mp
+
+    with mpmath.workdps(dps):
+        self_c, pair_c = (
+            generated_mp.far_field_self_coefficients_mp(),
+            generated_mp.far_field_pair_coefficients_mp(),
+        )
+        arrays = np.broadcast_arrays(
+            *(np.asarray(x, dtype=object) for x in (r12, a, h1, h2, alpha1, alpha2, gamma))
+        )
+        out = np.empty(arrays[0].shape, dtype=object)
+        for index in np.ndindex(out.shape):
+            r, aa, x1, x2, b1, b2, g = (mpmath.mpf(x[index]) for x in arrays)
+            eps = aa / r
+            r_sum = sum(self_c[k] * eps**k for k in range(order + 1))
+            p_sum = sum(pair_c[k] * eps**k for k in range(order + 1))
+            out[index] = g * ((x1**2 + x2**2) * r_sum + x1 * x2 * mpmath.cos(2 * (b1 + b2)) * p_sum)
+        return out[()] if out.ndim == 0 else out
 
 
 def _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
@@ -130,8 +182,8 @@ def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     Examples
     --------
     >>> sol = solve(100.0, a=1.0, h1=1.0, h2=1.0)
-    >>> float(sol.tilt1[0]), 2 / 100.0**3  # particle 1 tilts with its neighbour's slope
-    (2.00..., 2e-06)
+    >>> round(float(sol.tilt1[0]) * 100.0**3, 6)  # particle 1 tilts with its neighbour's slope 2 h2 a^2/r12^3
+    1.999999
     """
     from capsym import bipolar
 
@@ -146,8 +198,9 @@ def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
 def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
     if method == "reflections":
         e = -12 * np.pi * gamma * a**4 * h1 * h2 * np.cos(2 * (alpha1 + alpha2)) / r12**4
-        # the first neglected term of the free-particle series is O((a/r12)^4) smaller
-        return e, np.abs(e) * (a / np.real(r12)) ** 4, 0
+        # the first neglected terms of the free-particle series (bipolar.far_field_*)
+        x = (np.asarray(a) / np.real(r12)) ** 4
+        return e, np.pi * gamma * x * x * (18 * (h1 * h1 + h2 * h2) + 108 * np.abs(h1 * h2) * x), 0
     from capsym import bipolar
 
     e, err, modes = bipolar.interaction(r12, a, h1, h2, alpha1, alpha2, free=method == "free", tol=tol)
@@ -205,7 +258,7 @@ def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     e, err, modes = _interaction(r12 + 1j * step, a, h1, h2, alpha1, alpha2, gamma, method, tol)
     f = -np.imag(e) / step
     if method == "reflections":
-        return f, np.abs(f) * (np.asarray(a) / np.asarray(r12)) ** 4
+        return f, 8 * err / np.asarray(r12)  # d/dr12 of the neglected (a/r12)^8 term
     half = np.asarray(r12) / (2 * np.asarray(a))
     ds_dr = 1 / (2 * np.asarray(a) * np.sqrt((half - 1) * (half + 1)))
     return f, 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f)

@@ -165,7 +165,7 @@ def test_pair_energy_against_the_result(session):
         (lambda: C.curvature_energy(0.1, a=1.0, h=0.1, closure="angle"), "^closure "),
         (lambda: C.curvature_force(0.1, np.inf, a=1.0, h=0.1), "^gradient "),
         (lambda: pair.reflections_energy(1.5, a=1.0, h1=0.1, h2=0.1), "^r12 must exceed 2a"),
-        (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, order=6), "^order "),
+        (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, order=28), "^order "),
         (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, order=2.5), "^order "),
         (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, order=True), "^order "),
         (lambda: pair.reflections_energy(3.0, a=1.0, h1=0.1, h2=0.1, gamma=0), "^gamma "),
