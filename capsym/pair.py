@@ -182,8 +182,8 @@ def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     Examples
     --------
     >>> sol = solve(100.0, a=1.0, h1=1.0, h2=1.0)
-    >>> round(float(sol.tilt1[0]) * 100.0**3, 6)  # particle 1 tilts with its neighbour's slope 2 h2 a^2/r12^3
-    1.999999
+    >>> round(float(sol.tilt1[0]) * 100.0**3, 6)  # tilt = the neighbour's slope 2 h2 a^2 / r12^3
+    2.0
     """
     from capsym import bipolar
 
