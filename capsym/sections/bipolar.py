@@ -351,6 +351,56 @@ def boundary_data(d: Derivation):
     )
 
 
+@_bipolar("bipolar.mean_heights", title="Mean heights of the printed contact-line data in u")
+def mean_heights(d: Derivation):
+    f0, g0 = sp.symbols("f_0 g_0", real=True)
+    a0, b0 = sp.symbols("A_0 B_0", real=True)
+    solution = a0 * v + b0
+    d.step(sp.diff(solution, v, 2), 0, rule="mode 0 of the strip: A_0 v + B_0 is harmonic")
+    slope = d.solve(
+        sp.Eq(solution.subs(v, s) - solution.subs(v, -s), g0 - f0),
+        a0,
+        rule="it takes the mean g_0 at v = s ...",
+    )
+    d.solve(
+        sp.Eq(solution.subs({a0: slope, v: -s}), f0), b0, rule="... and f_0 at v = -s (the printed A_0, B_0)"
+    )
+    d.step(
+        2 * sp.pi * slope,
+        sp.pi * (g0 - f0) / s,
+        rule="its flux 2 pi A_0 is a net vertical force gamma 2 pi A_0 on each particle, of opposite signs",
+    )
+    # the u-means of cos 2(phi - alpha) and cos phi on each line: the t^0 terms of bipolar.fourier
+    mean_quadrupole1, mean_cos_phi1, mean_cos_phi2 = q**2 * sp.cos(2 * alpha1), q, -q
+    d.step(
+        sp.re(sp.expand_complex(sp.exp(-2 * sp.I * alpha1) * q**2)),
+        mean_quadrupole1,
+        rule="the u-mean of cos 2(phi_1 - alpha_1) is Re(e^{-2 i alpha_1} q^2); of cos phi_1, q; of cos phi_2, -q",
+    )
+    dipole = 2 * A**3 / r12**3
+    derived = h1 * mean_quadrupole1 - dipole * h2 * (sp.cos(2 * alpha2) - sp.sin(2 * alpha2)) * mean_cos_phi1
+    printed = h1 * mean_quadrupole1 + dipole * h1 * (sp.cos(2 * alpha1) - sp.sin(2 * alpha1)) * mean_cos_phi2
+    return d.result(
+        sp.Symbol("I_0"),
+        derived,
+        symbols=described(*_SYMBOLS, among=derived),
+        conditions=("the u-mean of the printed data of eq. pinned_c1",),
+        printed=printed,
+        printed_tex=r"&{I_0} = \frac{1}{2\pi}\int_0^{2\pi } {\left[ {{h_{q{p_1}}}\cos 2({\phi _1} - {\alpha _1}) + "
+        r"\frac{{2{h_{q{p_1}}}{a^3}}}{{r_{12}^3}}(\cos 2{\alpha _1} - \sin 2{\alpha _1})\cos {\phi _2}} \right] "
+        r"{\rm{d}}u},",
+        verdict=Verdict.TYPO,
+        differs_by=derived - printed,
+        reason="The printed I_0 (and J_0) average the dipole term of the other particle's boundary condition: I_0 "
+        "must be the mean of eq. pinned_c1, whose dipole is -2 h_qp2 a^3 / r_12^3 (...) cos phi_1.  Evaluated, "
+        "I_0 = h_qp1 q^2 cos 2alpha_1 + q (dipole coefficient): nonzero, so unless I_0 = J_0 the printed solution "
+        "has A_0 != 0, a net vertical force on each particle, and it tends to B_0 + sum_m (C_m + E_m) / (2 cosh ms), "
+        "not to zero, far away: 'the height tends to zero far from the particles' is not imposed by "
+        "A_0 v + B_0.  method='paper' solves the problem as printed with these means; method='free' imposes "
+        "no net force and h -> 0 through the contact lines' offsets.",
+    )
+
+
 # -- the far-field series, by exact power-series arithmetic ----------------------------------
 
 _SERIES = 26  # highest power of a / r_12 kept
