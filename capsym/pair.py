@@ -124,11 +124,10 @@ def _series(order, *, r12, a, h1, h2, alpha1, alpha2, gamma, dps):
 
     if dps is None:
         self_c, pair_c = generated.far_field_self_coefficients(), generated.far_field_pair_coefficients()
-        eps = np.asarray(a, float) / np.asarray(r12, float)
-        cos, h1, h2, gamma = np.cos, np.asarray(h1, float), np.asarray(h2, float), np.asarray(gamma, float)
-        angle = cos(2 * np.asarray(alpha1, float)) * cos(2 * np.asarray(alpha2, float)) - np.sin(
-            2 * np.asarray(alpha1, float)
-        ) * np.sin(2 * np.asarray(alpha2, float))
+        # no float casts: complex steps (force, torque) pass through
+        eps = np.asarray(a) / np.asarray(r12)
+        h1, h2, gamma, alpha1, alpha2 = (np.asarray(x) for x in (h1, h2, gamma, alpha1, alpha2))
+        angle = np.cos(2 * alpha1) * np.cos(2 * alpha2) - np.sin(2 * alpha1) * np.sin(2 * alpha2)
         r_sum = sum(self_c[k] * eps**k for k in range(order + 1))
         p_sum = sum(pair_c[k] * eps**k for k in range(order + 1))
         out = gamma * ((h1 * h1 + h2 * h2) * r_sum + h1 * h2 * angle * p_sum)
@@ -195,19 +194,44 @@ def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     return bipolar.PairSolution(**{**vars(sol), "energy": g * sol.energy, "error": g * sol.error})
 
 
-def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
+def _neglected(order, r12, a, h1, h2, gamma):
+    """Size of the first neglected terms of the far-field series after (a/r12)^order."""
+    from capsym._generated import bipolar as generated
+
+    self_c, pair_c = generated.far_field_self_coefficients(), generated.far_field_pair_coefficients()
+    eps = np.asarray(a) / np.real(r12)
+    if order >= _DERIVED_ORDERS:  # the coefficients grow by about 4 per power of eps^2
+        k, factor = _DERIVED_ORDERS, 4 * eps**2 / np.maximum(1 - 4 * eps**2, 1e-300)
+    else:
+        k, factor = next(k for k in range(order + 1, _DERIVED_ORDERS + 1) if self_c[k] or pair_c[k]), 1
+    size = np.abs(self_c[k]) * (h1 * h1 + h2 * h2) + np.abs(pair_c[k] * h1 * h2)
+    return 2 * np.abs(gamma) * size * eps**k * factor
+
+
+def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order=4):
     if method == "reflections":
-        e = -12 * np.pi * gamma * a**4 * h1 * h2 * np.cos(2 * (alpha1 + alpha2)) / r12**4
-        # the first neglected terms of the free-particle series (bipolar.far_field_*)
-        x = (np.asarray(a) / np.real(r12)) ** 4
-        return e, np.pi * gamma * x * x * (18 * (h1 * h1 + h2 * h2) + 108 * np.abs(h1 * h2) * x), 0
+        if (
+            isinstance(order, bool)
+            or not isinstance(order, int | np.integer)
+            or not 4 <= order <= _DERIVED_ORDERS
+        ):
+            raise ValueError(f"order must be an integer from 4 to {_DERIVED_ORDERS}; got {order!r}")
+        if order == 4:
+            e = -12 * np.pi * gamma * a**4 * h1 * h2 * np.cos(2 * (alpha1 + alpha2)) / r12**4
+        else:
+            e = _series(
+                order, r12=r12, a=a, h1=h1, h2=h2, alpha1=alpha1, alpha2=alpha2, gamma=gamma, dps=None
+            )
+        return e, _neglected(order, r12, a, h1, h2, gamma), 0
     from capsym import bipolar
 
     e, err, modes = bipolar.interaction(r12, a, h1, h2, alpha1, alpha2, free=method == "free", tol=tol)
     return gamma * e, gamma * err, modes
 
 
-def energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, error=False):
+def energy(
+    r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, error=False, order=4
+):
     """Interaction energy Delta E = E(r12) - gamma pi (h1^2 + h2^2) of two pinned quadrupoles.
 
     Parameters
@@ -229,6 +253,9 @@ def energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", 
         it and the gap (``capsym.bipolar.modes``).
     error : bool
         Also return the error estimate.
+    order : int
+        For method "reflections": the highest power of a/r12 kept (4 to 26; 4 is the
+        method of reflections, higher orders the exact far-field series).
 
     Returns
     -------
@@ -242,11 +269,11 @@ def energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", 
     True
     """
     args = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
-    e, err, _ = _interaction(*args, method, tol)
+    e, err, _ = _interaction(*args, method, tol, order)
     return (e, err) if error else e
 
 
-def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10):
+def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, order=4):
     """Force along the line of centres, -d(Delta E)/d r12 (energy/L; > 0 repels), and its error.
 
     Computed by a complex step in r12 through the whole solution, so there is no
@@ -255,16 +282,18 @@ def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     """
     r12, a, h1, h2, alpha1, alpha2, gamma = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
     step = _STEP * np.asarray(r12, dtype=float)
-    e, err, modes = _interaction(r12 + 1j * step, a, h1, h2, alpha1, alpha2, gamma, method, tol)
+    e, err, modes = _interaction(r12 + 1j * step, a, h1, h2, alpha1, alpha2, gamma, method, tol, order)
     f = -np.imag(e) / step
     if method == "reflections":
-        return f, 8 * err / np.asarray(r12)  # d/dr12 of the neglected (a/r12)^8 term
+        return f, 2 * _DERIVED_ORDERS * err / np.asarray(r12)  # d/dr12 of the neglected terms
     half = np.asarray(r12) / (2 * np.asarray(a))
     ds_dr = 1 / (2 * np.asarray(a) * np.sqrt((half - 1) * (half + 1)))
     return f, 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f)
 
 
-def torque(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, particle=1):
+def torque(
+    r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, particle=1, order=4
+):
     """Torque on particle 1 or 2 about the vertical, -d(Delta E)/d alpha_j (energy), and its error."""
     if particle not in (1, 2):
         raise ValueError(f"particle must be 1 or 2; got {particle!r}")
@@ -273,6 +302,6 @@ def torque(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", 
         alpha1 = alpha1 + 1j * _STEP
     else:
         alpha2 = alpha2 + 1j * _STEP
-    e, err, _ = _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
+    e, err, _ = _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order)
     t = -np.imag(e) / _STEP
     return t, 2 * err + 4 * _EPS * np.abs(t)  # the data are linear in cos, sin 2 alpha_j
