@@ -215,7 +215,7 @@ def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, 
     >>> import math
     >>> scene = dict(a=0.2, h_qp=0.01, L0=3.0, Rm=1.0, psi=math.radians(15))
     >>> h, bound = composite_height(3.0, 0.5, **scene, error=True)
-    >>> abs(h - image_height(3.0, 0.5, **scene)) <= bound
+    >>> bool(abs(h - image_height(3.0, 0.5, **scene)) <= bound)
     True
     """
     order = _order(order)
@@ -242,7 +242,7 @@ def inner_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, dps=
     >>> import math
     >>> scene = dict(a=0.2, h_qp=0.01, L0=3.0, Rm=1.0, psi=math.radians(15))
     >>> near = inner_height(3.25, 0.0, **scene) - composite_height(3.25, 0.0, **scene)
-    >>> abs(near) < 1e-5
+    >>> bool(abs(near) < 1e-5)
     True
     """
     order = _order(order)
@@ -344,7 +344,7 @@ def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, ma
     --------
     >>> import math
     >>> ref = reference_solution(a=0.2, h_qp=0.01, L0=3.0, Rm=1.0, psi=math.radians(15))
-    >>> ref.error < 1e-12 and ref.residual < 1e-11
+    >>> bool(ref.error < 1e-12 and ref.residual < 1e-11)
     True
     """
     s = _scene(a, h_qp, L0, Rm, psi, Hm, alpha)

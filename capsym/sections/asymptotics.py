@@ -118,10 +118,12 @@ def outer_in_inner(
         {x: x0 + lam * scale * rt * sp.cos(PHI), y: y0 + lam * scale * rt * sp.sin(PHI)}, simultaneous=True
     )
     series = sp.series(inner / scale, lam, 0, order + 2).removeO()
-    coefficients = [sp.expand(sp.simplify(series.coeff(lam, k))) for k in range(order + 2)]
-    if any(c.has(lam) for c in coefficients):
-        raise ValueError("the host's expansion in lambda is not a power series at this point")
-    return coefficients
+    series = sp.expand(series)
+    raw = [series.coeff(lam, k) for k in range(order + 2)]
+    leftover = sp.expand(series - sum(c * lam**k for k, c in enumerate(raw)))
+    if leftover != 0 or any(c.has(lam) for c in raw):
+        raise ValueError("the host's expansion in lambda is not a power series at this point (not smooth there)")
+    return [sp.expand(sp.simplify(c)) for c in raw]
 
 
 @dataclass(frozen=True)
