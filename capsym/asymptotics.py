@@ -411,8 +411,10 @@ def composite_error_table(
     ``reference(X, Y)`` is any height function for the same ``scene`` (default :data:`SCENE`)
     taken as exact: for example a boundary-integral solution; without one, the multipole
     collocation of :func:`reference_solution` is used.  Errors are the largest absolute
-    difference on ``checked`` seeded points around the particle, also relative to |h_qp|;
-    times are per point over ``points`` points.  Markdown.
+    difference on ``checked`` seeded points around the particle, also relative to |h_qp| and
+    with the median difference removed (a pinned post raises the whole interface near the
+    particle by a constant, ``PostParticleSolution.offset``, which no order of the composite
+    has); times are per point over ``points`` points.  Markdown.
     """
     s = dict(SCENE if scene is None else scene)
     rng = np.random.default_rng(0)
@@ -441,7 +443,8 @@ def composite_error_table(
             t0 = time.perf_counter()
             fn(Xb, Yb)
             best = min(best, time.perf_counter() - t0)
-        err = np.abs(fn(X, Y) - exact)
+        diff = fn(X, Y) - exact
+        err = np.abs(diff)
         rows.append(
             [
                 label,
@@ -449,6 +452,7 @@ def composite_error_table(
                 f"{err[near].max():.2e}",
                 f"{err.max():.2e}",
                 f"{err.max() / abs(s['h_qp']):.1e}",
+                f"{np.abs(diff - np.median(diff)).max():.2e}",
             ]
         )
     lam = 2 * s["a"] * s["Rm"] * math.tan(s["psi"]) / s["L0"] ** 2
@@ -459,6 +463,7 @@ def composite_error_table(
         "max error, r <= 2a",
         "max error, r <= (L0 - Rm + a)/2",
         "relative to h_qp",
+        "less a constant",
     ]
     note = f"\n\nReference: {what} ({setup:.2f} s)."
     return _table(header, rows) + note

@@ -195,12 +195,57 @@ def functions_table(points: int = 10**6, checked: int = 200) -> str:
     )
 
 
+def asymptotics_table(points: int = 10**5) -> str:
+    """The composite near a micropost, orders 0, 1, 2: speed against error, for a particle at
+    three and at six post radii (reference: multipole collocation with the post pinned)."""
+    from capsym.asymptotics import SCENE, composite_error_table
+
+    points = min(points, 10**5)
+    return "\n\n".join(composite_error_table(scene={**SCENE, "L0": L0}, points=points) for L0 in (3.0, 6.0))
+
+
+def electrostatics_table(points: int = 10**6, checked: int = 200) -> str:
+    """`capsym.electrostatics.energy` by both methods: time per point, and the largest error
+    against mpmath at 40 digits relative to the size of the terms (|q_p|^2 + |psi_0 a^2 q_p| + (psi_0 a^2)^2)."""
+    from capsym.electrostatics import METHODS, energy
+
+    rows = []
+    for method in METHODS:
+        for label, radius in (("R = 3a", 3.0), ("R = inf", math.inf)):
+            rng = np.random.default_rng(0)
+            args = {
+                "a": rng.uniform(0.5, 2, points),
+                "psi0": rng.uniform(-1, 1, points),
+                "qp": rng.uniform(-1, 1, points),
+            }
+            seconds = _best(
+                lambda args=args, radius=radius, method=method: energy(
+                    "charged", **args, R=radius * args["a"], method=method
+                ),
+                repeat=3,
+            )
+            small = {k: v[:checked] for k, v in args.items()}
+            fast = energy("charged", **small, R=radius * small["a"], method=method)
+            slow = energy("charged", **small, R=radius * small["a"], method=method, dps=40)
+            s = small["psi0"] * small["a"] ** 2
+            scale = 2 * np.pi * (small["qp"] ** 2 + np.abs(s * small["qp"]) + s**2)
+            error = np.max(np.abs(fast - np.array(slow, dtype=float)) / scale)
+            rows.append(
+                [f"`energy`, method={method!r}, {label}", f"{seconds / points * 1e9:.0f} ns", f"{error:.1e}"]
+            )
+    return _table(
+        ["electrostatic energy (10^6 points)", "time per point", "max error / term size vs mpmath"], rows
+    )
+
+
 #: name -> table(points), in the order ``capsym bench`` prints them
 TABLES = {
     "check": lambda points: check_speed(),
     "import": lambda points: import_speed(),
     "numeric": numeric_speed,
     "functions": functions_table,
+    "asymptotics": asymptotics_table,
+    "electrostatics": electrostatics_table,
 }
 
 

@@ -198,8 +198,8 @@ def host(d: Derivation):
         "-tan(psi) at the post's edge L = R_m: the logarithm (the Bessel solution's limit, section Curved interface)",
     )
     d.step(laplacian_polar(h, r=L, evaluate=False), 0, rule="h is harmonic")
-    d.step(h.subs(L, Rm), Hm, rule="pinned at height H_m on the post's edge")
-    d.step(sp.diff(h, L).subs(L, Rm), -sp.tan(psi), rule="with slope -tan(psi) there")
+    d.step(sp.Subs(h, L, Rm), Hm, rule="pinned at height H_m on the post's edge")
+    d.step(sp.Subs(sp.Derivative(h, L), L, Rm), -sp.tan(psi), rule="with slope -tan(psi) there")
     return d.result(
         sp.Symbol("h_{host}"),
         h,
@@ -213,8 +213,13 @@ def host(d: Derivation):
 
 @_asymptotics("asymptotics.host_mean_curvature", title="The micropost host has zero mean curvature")
 def host_mean_curvature(d: Derivation):
-    mean, _ = axisymmetric_curvatures(d.use("asymptotics.host").rhs, L)
-    value = d.step(mean, 0, rule="H_0 = (h'' + h'/L)/2 for an axisymmetric surface")
+    h = d.use("asymptotics.host").rhs
+    mean, _ = axisymmetric_curvatures(h, L)
+    value = d.step(
+        (sp.Derivative(h, (L, 2)) + sp.Derivative(h, L) / L) / 2,
+        mean,
+        rule="H_0 = (h'' + h'/L)/2 for an axisymmetric surface (small slopes)",
+    )
     return d.result(
         sp.Symbol("H_0"),
         value,
@@ -228,8 +233,13 @@ def host_mean_curvature(d: Derivation):
 
 @_asymptotics("asymptotics.host_deviatoric", title="The deviatoric curvature around the micropost")
 def host_deviatoric(d: Derivation):
-    _, deviatoric = axisymmetric_curvatures(d.use("asymptotics.host").rhs, L)
-    value = d.step(deviatoric, _deviatoric_at(L), rule="Delta c_0 = h'' - h'/L (radial minus azimuthal)")
+    h = d.use("asymptotics.host").rhs
+    _, deviatoric = axisymmetric_curvatures(h, L)
+    value = d.step(
+        sp.Derivative(h, (L, 2)) - sp.Derivative(h, L) / L,
+        deviatoric,
+        rule="Delta c_0 = h'' - h'/L (radial minus azimuthal principal curvature)",
+    )
     return d.result(
         dc0,
         value,
@@ -242,7 +252,7 @@ def host_deviatoric(d: Derivation):
 @_asymptotics("asymptotics.tangent_slope", title="The slope of the tangent plane at the particle")
 def tangent_slope(d: Derivation):
     value = d.step(
-        sp.diff(d.use("asymptotics.host").rhs, L).subs(L, L0),
+        sp.Subs(sp.Derivative(d.use("asymptotics.host").rhs, L), L, L0),
         -Rm * sp.tan(psi) / L0,
         rule="the host's radial slope at the particle's centre L = L_0",
     )
@@ -360,7 +370,11 @@ def matching(d: Derivation):
             "next term lambda^3 r~^3 cos(3 phi) / (12 epsilon)",
         ),
         printed=lam**2 / 4 * rt**2 * sp.cos(2 * PHI),
-        printed_tex=r"\hat h }^{outer}}(\tilde r,\phi ) = \frac{{{\lambda ^2}}}{4}{{\tilde r}^2}\cos 2\phi  + O(\epsilon {\rm{,}}{\lambda ^3}),",
+        printed_tex=r"\mathop {\lim }\limits_{\scriptstyle\lambda  \to 0\hfill\atop"
+        "\n"
+        r"\tilde{r}~{\rm{fixed}}\hfill} {{"
+        "\n"
+        r"\hat h }^{outer}}(\tilde r,\phi ) = \frac{{{\lambda ^2}}}{4}{{\tilde r}^2}\cos 2\phi  + O(\epsilon {\rm{,}}{\lambda ^3}),",
         verdict=Verdict.AGREES,
     )
 
