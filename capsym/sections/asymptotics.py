@@ -620,7 +620,7 @@ def energy_cubic(d: Derivation):
     energy = d.use("asymptotics.energy").rhs
     value = d.step(sp.expand(energy).coeff(lam, 3), 0, rule="the coefficient of lambda^3")
     return d.result(
-        sp.Symbol(r"[\lambda^3]\,\Delta E"),
+        sp.Symbol(r"\Delta E_{[\lambda^3]}"),  # the coefficient of lambda^3
         value,
         symbols=(),
         conditions=(SMALL, TILT),
