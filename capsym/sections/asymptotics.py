@@ -122,7 +122,9 @@ def outer_in_inner(
     raw = [series.coeff(lam, k) for k in range(order + 2)]
     leftover = sp.expand(series - sum(c * lam**k for k, c in enumerate(raw)))
     if leftover != 0 or any(c.has(lam) for c in raw):
-        raise ValueError("the host's expansion in lambda is not a power series at this point (not smooth there)")
+        raise ValueError(
+            "the host's expansion in lambda is not a power series at this point (not smooth there)"
+        )
     return [sp.expand(sp.simplify(c)) for c in raw]
 
 
