@@ -675,7 +675,7 @@ def energy_terms(d: Derivation):
         rule="as R -> infinity",
     )
     return d.result(
-        sp.Symbol(r"(U_{qp}, U_{qp,ind}, U_{ind}, U_{contested}, U_{hole}, U_P, U_{\\partial})"),
+        sp.Symbol(r"(U_{qp}, U_{qp,ind}, U_{ind}, U_{contested}, U_{hole}, U_P, U_{\partial})"),
         terms,
         symbols=_described(terms),
         conditions=(_PLANE, "R > a"),
@@ -696,9 +696,11 @@ def _dictionary():
     section=PAPER["electrostatics"],
 )
 def analogy_gap(d: Derivation):
+    from capsym.sections import curved
+
     d.premise(
-        sp.Symbol(r"(h, \Delta c_0/4, h_{qp}, \gamma)"),
-        sp.Symbol(r"(\psi, \psi_0, q_p, \epsilon_0)"),
+        sp.Tuple(sp.Symbol("h"), curved.dc0 / 4, curved.h_qp, GAMMA),
+        sp.Tuple(psi, psi0, qp, eps0),
         rule="the analogy: the height is the potential outside the disk, the host saddle (Delta c_0/4) r^2 cos 2phi "
         "the applied potential, the pinned quadrupole the edge potential, the tension the permittivity",
     )
@@ -724,6 +726,47 @@ def analogy_gap(d: Derivation):
         gap,
         symbols=_described(gap),
         conditions=(_PLANE, "alpha = 0", "zero mean curvature"),
+        verdict=Verdict.NOT_PRINTED,
+    )
+
+
+@derivation(
+    "electrostatics.term_by_term",
+    title="The analogy term by term, and the term without a capillary counterpart",
+    section=PAPER["electrostatics"],
+)
+def term_by_term(d: Derivation):
+    from capsym.sections import curved
+
+    scene = {curved.alpha: 0, curved.H0: 0}
+    total = sp.S.Zero
+    for cap_text, cap_key, ele_text, ele in _ROWS:
+        if cap_key is None or ele is None:
+            continue
+        key, _, form = cap_key.partition(":")
+        result = d.use(key)
+        value = result.printed if form == "printed" else result.rhs
+        value = value if key.startswith("planar.") else GAMMA * value
+        electric = sp.limit(ele[1] * eps0 * d.use(ele[0]).rhs, R_out, sp.oo)
+        mapping = _dictionary()
+        d.step(
+            sp.Subs(value.subs(scene), tuple(mapping), tuple(mapping.values())),
+            electric,
+            rule=f"{cap_text} is {ele_text} under the analogy",
+        )
+        total += electric
+    inside = eps0 / 2 * d.use("electrostatics.inside_integral").rhs
+    rest = d.step(
+        d.use("electrostatics.charged_energy_direct").rhs - total,
+        inside,
+        rule="U less the terms with a capillary counterpart: the field inside the charged disk, which the "
+        "capillary problem (no height inside the contact line) has not",
+    )
+    return d.result(
+        sp.Symbol(r"U - U_{analogue}"),
+        rest,
+        symbols=_described(rest),
+        conditions=(_PLANE, "R -> infinity", "the capillary fifth term taken angle first (as printed)"),
         verdict=Verdict.NOT_PRINTED,
     )
 
