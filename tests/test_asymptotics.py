@@ -186,3 +186,24 @@ def test_energy_polynomial_against_quadrature_with_every_mode():
         assert abs(got - poly) < 0.05 * quartic
     slopes = np.diff(np.log(errors)) / np.diff(np.log(ratios))
     np.testing.assert_allclose(slopes, 8.0, atol=0.3)
+
+
+def test_general_composite_of_the_micropost_is_the_numeric_one():
+    from capsym import asymptotics as numeric
+
+    a, hq, L0v, psi_v = 0.2, 0.004, 3.0, math.radians(15)
+    host = M.micropost_host(sp.sqrt(X**2 + Y**2)).subs({M.Hm: 0, M.Rm: 1, M.psi: psi_v})
+    dc = 2 * math.tan(psi_v) / L0v**2
+    data = hq / a * sp.cos(2 * PHI)
+    for order in (0, 1, 2):
+        expr = M.composite(host, X, Y, at=(L0v, 0), scale=1 / dc, data=data, a=a, order=order)
+        f = sp.lambdify((X, Y), expr, "mpmath")
+        for point in ((3.3, 0.1), (2.7, -0.2), (3.0, 0.45)):
+            expected = numeric.composite_height(*point, a=a, h_qp=hq, L0=L0v, Rm=1.0, psi=psi_v, order=order)
+            assert float(f(*point)) == pytest.approx(expected, rel=1e-13, abs=1e-15)
+
+
+def test_general_composite_refuses_a_host_with_mean_curvature():
+    H0 = sp.Symbol("H_0", positive=True)
+    with pytest.raises(ValueError, match="constant mode"):
+        M.composite(H0 * (X**2 + Y**2) / 2, X, Y, at=(x0, 0), scale=1 / H0, data=sp.S.Zero, a=1, order=1)

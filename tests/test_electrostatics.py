@@ -184,3 +184,9 @@ def test_analogy_gap_is_the_pinned_fifth_term(session):
     fifth = (curved.GAMMA * session.derive("curved.fifth_term").rhs).subs(S._dictionary())
     assert is_zero(gap - fifth)
     assert not is_zero(gap)
+
+
+def test_term_by_term_leaves_only_the_inside_field(session):
+    result = session.derive("electrostatics.term_by_term")
+    assert is_zero(result.rhs - sp.pi * eps0 * qp**2)
+    assert sum("under the analogy" in step.rule for step in result.steps) == 5

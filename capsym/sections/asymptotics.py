@@ -31,7 +31,7 @@ from capsym.sections._common import GAMMA, PHI, A, R, axisymmetric_curvatures, d
 from capsym.sections._laplace import exterior_dirichlet, fourier_modes
 from capsym.sections.curved import alpha, dc0, h_qp
 
-__all__ = ["InnerExpansion", "inner_expansion", "local_curvatures", "outer_in_inner"]
+__all__ = ["InnerExpansion", "composite", "inner_expansion", "local_curvatures", "outer_in_inner"]
 
 _asymptotics = partial(derivation, section=PAPER["asymptotics"])
 
@@ -165,6 +165,34 @@ def inner_expansion(coefficients: list[sp.Expr], data: sp.Expr, *, order: int) -
         orders.append(sp.expand(field + solution.eta))
         offsets.append(solution.offset)
     return InnerExpansion(tuple(far), tuple(orders), tuple(disturbances), tuple(offsets))
+
+
+def composite(
+    host: sp.Expr,
+    x: sp.Symbol,
+    y: sp.Symbol,
+    *,
+    at: tuple,
+    scale: sp.Expr,
+    data: sp.Expr,
+    a: sp.Expr,
+    order: int,
+) -> sp.Expr:
+    """The uniformly valid composite (eq. uvs) for any host: host(x, y) plus the disturbance of
+    :func:`inner_expansion` to ``order``, in the outer coordinates.  ``data`` is the contact line
+    relative to the host's tangent plane, in units of ``a``; lambda = a / ``scale``.
+    """
+    solved = inner_expansion(outer_in_inner(host, x, y, at=at, scale=scale, order=order), data, order=order)
+    if any(offset != 0 for offset in solved.offsets):
+        raise ValueError(
+            "the host has a constant mode on the contact line (mean curvature): the particle's "
+            "rise is not part of this composite; see InnerExpansion.offsets"
+        )
+    x0, y0 = at
+    distance = sp.sqrt((x - x0) ** 2 + (y - y0) ** 2)
+    angle = sp.atan2(y - y0, x - x0)
+    eta = a * sum(lam**k * solved.disturbances[k] for k in range(order + 1))
+    return host + eta.subs({lam: a / scale, rt: distance / a, PHI: angle}, simultaneous=True)
 
 
 # -- the micropost -----------------------------------------------------------------------------
@@ -444,7 +472,8 @@ def inner_solution(d: Derivation):
 
 @_asymptotics("asymptotics.inner_second_order", title="The inner solution's term of order lambda^2")
 def inner_second_order(d: Derivation):
-    solved = _expansion(d)
+    d.use("asymptotics.inner_solution")  # where each order is solved and checked
+    solved = _solved()
     value = d.step(
         solved.orders[2],
         (rt**3 - rt**-3) * sp.cos(3 * PHI) / (12 * slope),
@@ -472,7 +501,8 @@ def _dimensional(expr: sp.Expr) -> sp.Expr:
 
 @_asymptotics("asymptotics.disturbance", title="The disturbance of the composite solution")
 def disturbance(d: Derivation):
-    solved = _expansion(d)
+    d.use("asymptotics.inner_solution")  # where each order is solved and checked
+    solved = _solved()
     coefficients = _micropost_coefficients(2)
     d.premise(
         h_uv,
@@ -518,7 +548,8 @@ def _modes_of_image(n: int) -> sp.Expr:
     "asymptotics.disturbance_orders", title="The composite's disturbance order by order, dimensional"
 )
 def disturbance_orders(d: Derivation):
-    solved = _expansion(d)
+    d.use("asymptotics.inner_solution")  # where each order is solved and checked
+    solved = _solved()
     d.use("asymptotics.disturbance")
     terms = sp.Matrix([_dimensional(A * lam**k * solved.disturbances[k]) for k in range(3)])
     d.step(terms[0], h_qp * (A / R) ** 2 * sp.cos(2 * (PHI - alpha)), rule="order 0: the pinned quadrupole")
@@ -593,7 +624,8 @@ def energy(d: Derivation):
 
 def _energy(d: Derivation) -> sp.Expr:
     """The excess area (pinned closure) of the composite to O(lambda^2) in h~, as a polynomial in lambda."""
-    solved = _expansion(d)
+    d.use("asymptotics.inner_solution")  # where each order is solved and checked
+    solved = _solved()
     coefficients = _micropost_coefficients(2)
     scaled = {rt: R / A, Rc: A / lam}
     field = sp.expand((A * sum(lam**k * solved.disturbances[k] for k in range(3))).subs(scaled))
