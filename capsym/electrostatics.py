@@ -130,7 +130,9 @@ def energy(case, *, a, psi0, qp=0.0, eps0=1.0, R=float("inf"), method="direct", 
     eps0 : array_like
         Permittivity, > 0.
     R : array_like
-        Radius of the disk r < R over which U is integrated, > a, or inf.
+        Outer radius of the region of integration, > a, or inf: the annulus a < r < R, with the
+        disk's interior for the charged case (the grounded disk has no field inside).  U does
+        not depend on it; the terms of :func:`energy_terms` do.
     method : {"direct", "green"}
         (1/2) int rho psi dA, or Green's identity term by term (:func:`energy_terms`).
     dps : int, optional

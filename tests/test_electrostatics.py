@@ -190,3 +190,11 @@ def test_term_by_term_leaves_only_the_inside_field(session):
     result = session.derive("electrostatics.term_by_term")
     assert is_zero(result.rhs - sp.pi * eps0 * qp**2)
     assert sum("under the analogy" in step.rule for step in result.steps) == 5
+
+
+def test_grounded_disk_answers_to_the_angle_first_closure(session):
+    from capsym.sections import curved
+
+    result = session.derive("electrostatics.grounded_analogy")
+    assert result.verdict.value == "subtle" and result.printed == 0
+    assert is_zero(result.rhs - curved.GAMMA * sp.pi * curved.dc0**2 * a**4 / 8)

@@ -731,6 +731,42 @@ def analogy_gap(d: Derivation):
 
 
 @derivation(
+    "electrostatics.grounded_analogy",
+    title="The grounded disk's capillary counterpart: a flat disk pinned in a saddle",
+    section=PAPER["electrostatics"],
+)
+def grounded_analogy(d: Derivation):
+    from capsym.sections import curved
+
+    E0 = sp.Symbol(r"\Delta E_0")
+    flat = d.step(
+        (d.use("curvature_energy.aligned").rhs - E0).subs(curved.h_qp, 0),
+        GAMMA * sp.pi * curved.dc0**2 * A**4 / 8,
+        rule="the curvature energy of a flat pinned disk (h_qp = 0), far interface pinned (curvature_energy.aligned)",
+    )
+    gap = d.use("electrostatics.analogy_gap").rhs
+    d.step(
+        sp.Subs(flat, (curved.dc0, GAMMA), (4 * psi0, eps0)),
+        gap.subs(qp, 0),
+        rule="it is the analogy's gap at q_p = 0: U = 0 answers to the fifth term taken angle first, not pinned",
+    )
+    return d.result(
+        sp.Symbol(r"\Delta E_{flat}"),
+        flat,
+        symbols=described(curved._HOST[1], among=flat),
+        conditions=(_PLANE, "zero mean curvature", "the far interface pinned to the host"),
+        printed=sp.S.Zero,
+        printed_tex=r"\text{we find $U=0$ is analogous to the capillary energy for the disk with a pinned contact line}",
+        verdict=Verdict.SUBTLE,
+        reason="U = 0 is the capillary energy only with the conditionally convergent fifth term taken angle first "
+        "(the paper's closure, which the electrostatic U shares: eq. contested vanishes on every disk). With the far "
+        "interface pinned, the closure consistent with the torque (curved.fifth_term), a flat disk pinned in a "
+        "saddle costs gamma pi Delta c_0^2 a^4 / 8 > 0, as Dirichlet's principle requires; the analogy holds term "
+        "by term for the other terms (electrostatics.term_by_term).",
+    )
+
+
+@derivation(
     "electrostatics.term_by_term",
     title="The analogy term by term, and the term without a capillary counterpart",
     section=PAPER["electrostatics"],
