@@ -220,7 +220,7 @@ def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, 
     """
     order = _order(order)
     s, X, Y, eta, _, host = _evaluate(
-        X, Y, a=a, h_qp=h_qp, L0=L0, Rm=Rm, psi=psi, Hm=Hm, alpha=alpha, dps=dps
+        X, Y, a=a, h_qp=h_qp, L0=L0, Rm=Rm, psi=psi, Hm=Hm, alpha=alpha, dps=dps, common=False
     )
     out = _scalar(host + _sum(eta, order, s["a"], dps))
     if not error:
