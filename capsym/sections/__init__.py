@@ -22,7 +22,16 @@ PAPER = {
 }
 
 #: modules of capsym.sections holding derivations, in the paper's order
-MODULES = ("planar", "curved", "reflections", "bipolar", "curvature_energy", "greens")
+MODULES = (
+    "planar",
+    "curved",
+    "reflections",
+    "bipolar",
+    "curvature_energy",
+    "asymptotics",
+    "electrostatics",
+    "greens",
+)
 
 
 def load() -> None:
