@@ -22,7 +22,7 @@ PAPER = {
 }
 
 #: modules of capsym.sections holding derivations, in the paper's order
-MODULES = ("planar", "curved", "reflections", "curvature_energy")
+MODULES = ("planar", "curved", "reflections", "curvature_energy", "micropost")
 
 
 def load() -> None:

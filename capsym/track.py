@@ -1,0 +1,288 @@
+"""Tracked trajectories around a micropost: reading them, and inferring h_p as experiments do.
+
+A track is a CSV file with a header naming a time column ``t`` and either a distance
+column ``L`` (from the post's centre) or positions ``x`` and ``y`` (the post's centre given
+separately).  :func:`infer` takes the energy dissipated along the path,
+W = mu a C_d times the integral of U dL (U = |dL/dt|, from a Savitzky-Golay fit to L(t)), and
+regresses it on the change of deviatoric curvature X = dc0(L) - dc0(L0):
+
+* paper's closure:  W = gamma pi a^2 (h_p / 2) X;
+* pinned closure:   W = gamma pi a^2 h_p X - gamma pi a^4 (dc0^2 - dc0(L0)^2) / 8.
+
+The uncertainty of h_p is a parametric bootstrap: the noise of the positions is estimated
+from second differences of L, and the inference is repeated on the smoothed path with fresh
+noise of that size.  :func:`loglog_slope` fits L = C (t_c - t)^n, the test of the 1/4 law.
+
+Units: SI (s, m, N/m, Pa s); energies in J (see :mod:`capsym.units` for kT).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from capsym import micropost
+from capsym._numeric import Arg
+
+__all__ = ["Fit", "Slope", "Track", "TrackError", "dissipated_energy", "infer", "loglog_slope", "read_track"]
+
+MIN_POINTS = 8
+
+
+class TrackError(ValueError):
+    """A malformed track file; the message names the row (1 = the header)."""
+
+
+@dataclass(frozen=True)
+class Track:
+    """Times (increasing) and distances from the post's centre."""
+
+    t: np.ndarray
+    L: np.ndarray
+    source: str = "<array>"
+
+    def __post_init__(self):
+        t, L = np.asarray(self.t, dtype=float), np.asarray(self.L, dtype=float)
+        if t.ndim != 1 or t.shape != L.shape:
+            raise ValueError("t and L must be 1-d arrays of the same length")
+        if t.size < MIN_POINTS:
+            raise ValueError(f"a track needs at least {MIN_POINTS} points; got {t.size}")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(L))):
+            raise ValueError("t and L must be finite")
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("t must be strictly increasing")
+        if np.any(L <= 0):
+            raise ValueError("L must be > 0")
+        object.__setattr__(self, "t", t)
+        object.__setattr__(self, "L", L)
+
+
+def read_track(path, *, centre=(0.0, 0.0)) -> Track:
+    """Read a track from CSV (header ``t,L`` or ``t,x,y``; extra columns are ignored).
+
+    Raises :class:`TrackError` naming the row for a missing column, an empty or non-numeric
+    cell, a non-finite value, a non-positive distance, a time not after the previous one,
+    or too few rows.
+    """
+    path = Path(path)
+    with path.open(newline="") as handle:
+        rows = list(csv.reader(handle))
+    name = str(path)
+    if not rows or not any(cell.strip() for cell in rows[0]):
+        raise TrackError(f"{name}, row 1: no header (expected columns t and L, or t, x and y)")
+    header = [cell.strip() for cell in rows[0]]
+    index = {col: i for i, col in enumerate(header)}
+    if "t" not in index:
+        raise TrackError(f"{name}, row 1: no column 't' (header: {', '.join(header)})")
+    if "L" in index:
+        cols = ["t", "L"]
+    elif "x" in index and "y" in index:
+        cols = ["t", "x", "y"]
+    else:
+        raise TrackError(
+            f"{name}, row 1: need a column 'L', or columns 'x' and 'y' (header: {', '.join(header)})"
+        )
+    values: list[list[float]] = []
+    for number, row in enumerate(rows[1:], start=2):
+        if not any(cell.strip() for cell in row):
+            continue  # blank line
+        parsed = []
+        for col in cols:
+            i = index[col]
+            if i >= len(row) or not row[i].strip():
+                raise TrackError(f"{name}, row {number}: column '{col}' is empty")
+            try:
+                value = float(row[i])
+            except ValueError:
+                raise TrackError(
+                    f"{name}, row {number}: column '{col}' is not a number: {row[i]!r}"
+                ) from None
+            if not math.isfinite(value):
+                raise TrackError(f"{name}, row {number}: column '{col}' is not finite: {row[i]!r}")
+            parsed.append(value)
+        if values and parsed[0] <= values[-1][0]:
+            what = "repeats" if parsed[0] == values[-1][0] else "is before"
+            raise TrackError(
+                f"{name}, row {number}: time {parsed[0]:g} {what} the previous row's; times must increase"
+            )
+        if cols[1] == "L" and parsed[1] <= 0:
+            raise TrackError(f"{name}, row {number}: L must be > 0; got {parsed[1]:g}")
+        values.append(parsed)
+    if len(values) < MIN_POINTS:
+        raise TrackError(f"{name}: {len(values)} data rows; a track needs at least {MIN_POINTS}")
+    data = np.array(values)
+    if cols[1] == "L":
+        L = data[:, 1]
+    else:
+        L = np.hypot(data[:, 1] - centre[0], data[:, 2] - centre[1])
+        if np.any(L <= 0):
+            bad = int(np.flatnonzero(L <= 0)[0])
+            raise TrackError(f"{name}: the point of data row {bad + 2} is at the post's centre")
+    return Track(data[:, 0], L, name)
+
+
+def _window(n: int, window: int | None) -> int:
+    w = window if window is not None else max(7, (n // 25) | 1)
+    w = min(w if w % 2 else w + 1, n if n % 2 else n - 1)
+    if w < 5:
+        raise ValueError("window must be >= 5 points")
+    return w
+
+
+def _smooth(track: Track, window: int | None):
+    """Smoothed L and U = -dL/dt (Savitzky-Golay, cubic, for uniform sampling; else raw)."""
+    from scipy.signal import savgol_filter
+
+    dt = np.diff(track.t)
+    if np.ptp(dt) > 1e-6 * np.mean(dt):
+        return track.L, -np.gradient(track.L, track.t)
+    w = _window(track.t.size, window)
+    L = savgol_filter(track.L, w, 3)
+    U = -savgol_filter(track.L, w, 3, deriv=1, delta=float(np.mean(dt)))
+    return L, U
+
+
+def dissipated_energy(track: Track, *, a, mu, Cd, window=None) -> np.ndarray:
+    """Energy dissipated by drag from the first point: mu a C_d times the integral of U^2 dt
+    (= the integral of U |dL|), J for SI inputs; one value per point, starting at 0."""
+    from scipy.integrate import cumulative_trapezoid
+
+    for n, v in (("a", a), ("mu", mu), ("Cd", Cd)):
+        Arg(0.0, lo_open=True).validate(n, v, False)
+    _, U = _smooth(track, window)
+    return float(mu) * float(a) * float(Cd) * cumulative_trapezoid(U**2, track.t, initial=0.0)
+
+
+@dataclass(frozen=True)
+class Slope:
+    """A fit L = C (t_c - t)^n: the exponent, its standard error, t_c and C."""
+
+    n: float
+    n_err: float
+    tc: float
+    C: float
+
+
+def loglog_slope(track: Track) -> Slope:
+    """Fit L = C (t_c - t)^n by least squares (t_c free), starting from the L^4-linear fit.
+
+    The paper's law predicts n = 1/4 against t_c, the time at which it extrapolates to L = 0.
+    """
+    from scipy.optimize import curve_fit
+
+    t, L = track.t, track.L
+    slope, intercept = np.polyfit(t, L**4, 1)  # L^4 = 4B (t_c - t)
+    if slope >= 0:
+        raise ValueError("the track does not approach the post (L^4 does not decrease)")
+    tc0 = -intercept / slope
+    tc0 = max(tc0, t[-1] + 1e-3 * np.ptp(t))
+
+    def model(tt, n, tc, logC):
+        return np.exp(logC) * np.clip(tc - tt, 1e-300, None) ** n
+
+    p0 = (0.25, tc0, math.log(L[0] / (tc0 - t[0]) ** 0.25))
+    params, cov = curve_fit(model, t, L, p0=p0, maxfev=20000)
+    return Slope(float(params[0]), float(math.sqrt(cov[0, 0])), float(params[1]), float(math.exp(params[2])))
+
+
+@dataclass(frozen=True)
+class Fit:
+    """h_p inferred under each closure, with bootstrap standard errors, and the evidence."""
+
+    h_pinned: float
+    h_pinned_err: float
+    h_paper: float
+    h_paper_err: float
+    noise: float
+    X: np.ndarray = field(repr=False)
+    W: np.ndarray = field(repr=False)
+    linearity: float = 0.0  # R^2 of W against X
+
+    def summary(self) -> str:
+        return (
+            f"h_p (pinned closure) = {self.h_pinned:.4g} +- {self.h_pinned_err:.2g}\n"
+            f"h_p (paper's closure) = {self.h_paper:.4g} +- {self.h_paper_err:.2g}\n"
+            f"position noise = {self.noise:.2g}; R^2 of W against X = {self.linearity:.4f}"
+        )
+
+
+def _estimate(track, host, a, gamma, mu, Cd, window):
+    dc0 = micropost.deviatoric_curvature(track.L, **host)
+    X = dc0 - dc0[0]
+    W = dissipated_energy(track, a=a, mu=mu, Cd=Cd, window=window)
+    scale = math.pi * float(gamma) * float(a) ** 2
+    xx = float(np.dot(X, X))
+    h_paper = 2 * float(np.dot(W, X)) / xx / scale
+    pinning = math.pi * float(gamma) * float(a) ** 4 * (dc0**2 - dc0[0] ** 2) / 8
+    h_pinned = float(np.dot(W + pinning, X)) / xx / scale
+    return h_pinned, h_paper, X, W
+
+
+def _noise(L: np.ndarray) -> float:
+    second = np.diff(L, 2)
+    return float(1.4826 * np.median(np.abs(second - np.median(second))) / math.sqrt(6))
+
+
+def infer(
+    track: Track,
+    *,
+    a,
+    gamma,
+    mu,
+    Cd,
+    Rm,
+    psi,
+    Hm=0.0,
+    Rring=math.inf,
+    lc=math.inf,
+    window=None,
+    boot=100,
+    seed=0,
+) -> Fit:
+    """Infer the quadrupole amplitude h_p from a track, under both closures.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from capsym.migration import trajectory
+    >>> kw = dict(a=5e-6, gamma=0.05, mu=3e-3, Cd=10.0, Rm=1e-4, psi=0.28)
+    >>> path = trajectory(np.linspace(0, 400, 200), L0=6e-4, h=25e-9, closure="paper", **kw)
+    >>> fit = infer(Track(path.t, path.L), boot=0, **kw)
+    >>> bool(abs(fit.h_paper / 25e-9 - 1) < 0.01)
+    True
+    """
+    host = {"Rm": Rm, "psi": psi, "Hm": Hm, "Rring": Rring, "lc": lc}
+    if np.any(track.L < float(Rm)):
+        raise ValueError("the track enters the post (L < Rm)")
+    h_pinned, h_paper, X, W = _estimate(track, host, a, gamma, mu, Cd, window)
+    residual = W - np.polyval(np.polyfit(X, W, 1), X)
+    linearity = 1 - float(np.sum(residual**2)) / float(np.sum((W - W.mean()) ** 2))
+    noise = _noise(track.L)
+    smooth, _ = _smooth(track, window)
+    rng = np.random.default_rng(seed)
+    draws = []
+    for _ in range(int(boot)):
+        fake = Track(track.t, np.abs(smooth + rng.normal(0.0, noise, smooth.size)) + 1e-300)
+        draws.append(_estimate(fake, host, a, gamma, mu, Cd, window)[:2])
+    if len(draws) < 2:
+        return Fit(h_pinned, math.nan, h_paper, math.nan, noise, X, W, linearity)
+    draws = np.array(draws)
+    # Noise adds to U^2 on average, so W and h_p are biased up; the replicates, noisy
+    # copies of the smoothed path, measure that bias against the smoothed path itself.
+    clean = np.array(_estimate(Track(track.t, smooth), host, a, gamma, mu, Cd, window)[:2])
+    bias = draws.mean(axis=0) - clean
+    spread = draws.std(axis=0, ddof=1)
+    return Fit(
+        h_pinned - float(bias[0]),
+        float(spread[0]),
+        h_paper - float(bias[1]),
+        float(spread[1]),
+        noise,
+        X,
+        W,
+        linearity,
+    )
