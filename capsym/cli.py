@@ -1,4 +1,4 @@
-"""The ``capsym`` command: check, list, errata, latex, codegen, bench."""
+"""The ``capsym`` command: check, list, errata, latex, codegen, bench, migrate, fit."""
 
 from __future__ import annotations
 
@@ -168,6 +168,120 @@ def _bench(args) -> int:
     return 0
 
 
+def _particle_args(p) -> None:
+    """Options shared by ``migrate`` and ``fit``: SI units throughout."""
+    p.add_argument("--a", type=float, default=5e-6, help="particle radius, m (default 5e-6)")
+    p.add_argument("--gamma", type=float, default=0.05, help="interfacial tension, N/m (default 0.05)")
+    p.add_argument("--mu", type=float, default=3e-3, help="viscosity, Pa s (default 3e-3, hexadecane)")
+    p.add_argument(
+        "--cd", type=float, default=None, help="drag coefficient (default: Lamb's disk, 16/3 (1 + ratio))"
+    )
+    p.add_argument(
+        "--viscosity-ratio", type=float, default=0.3, help="other fluid's viscosity / mu (default 0.3)"
+    )
+    p.add_argument("--Rm", type=float, default=1e-4, help="post radius, m (default 1e-4)")
+    p.add_argument("--psi", type=float, default=16.5, help="slope angle at the post, degrees (default 16.5)")
+    p.add_argument("--lc", type=float, default=None, help="capillary length, m (default: the log host)")
+    p.add_argument("--Rring", type=float, default=None, help="ring radius, m (needed with --lc)")
+    p.add_argument("--Hm", type=float, default=0.0, help="height at the post's edge, m (with --lc)")
+    p.add_argument("--plot", metavar="PNG", help="write a figure to this file")
+
+
+def _scene(args) -> dict:
+    import math
+
+    from capsym.migration import drag_coefficient
+
+    if args.lc is not None and args.Rring is None:
+        raise SystemExit("capsym: --lc needs --Rring")
+    cd = args.cd if args.cd is not None else drag_coefficient("disk", viscosity_ratio=args.viscosity_ratio)
+    return {
+        "a": args.a,
+        "gamma": args.gamma,
+        "mu": args.mu,
+        "Cd": cd,
+        "Rm": args.Rm,
+        "psi": math.radians(args.psi),
+        "Hm": args.Hm,
+        "Rring": args.Rring if args.Rring is not None else math.inf,
+        "lc": args.lc if args.lc is not None else math.inf,
+    }
+
+
+def _migrate(args) -> int:
+    import numpy as np
+
+    from capsym.migration import trajectory
+
+    scene = _scene(args)
+    times = np.linspace(0.0, args.time, args.points)
+    rows = {}
+    for closure in ("pinned", "paper"):
+        try:
+            path = trajectory(times, L0=args.L0, h=args.h, closure=closure, **scene)
+        except ValueError as err:
+            raise SystemExit(f"capsym migrate: {err}") from None
+        rows[closure] = path
+        stop = "not reached" if path.t_stop is None else f"{path.t_stop:.4g} s"
+        print(f"# closure {closure}: contact with the post {stop}; integration error <= {path.error:.1e} m")
+    print("t_s,L_pinned_m,L_paper_m")
+    n = min(rows["pinned"].t.size, rows["paper"].t.size)
+    for i in range(n):
+        print(f"{rows['pinned'].t[i]:.6g},{rows['pinned'].L[i]:.6g},{rows['paper'].L[i]:.6g}")
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(5, 3.5))
+        for closure, path in rows.items():
+            ax.plot(path.t, path.L * 1e6, label=f"{closure} closure")
+        ax.set(xlabel="t (s)", ylabel="L (um)", title="migration towards the post")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=120)
+        print(f"# wrote {args.plot}")
+    return 0
+
+
+def _fit(args) -> int:
+    from capsym.track import TrackError, infer, loglog_slope, read_track
+    from capsym.units import to_kT
+
+    scene = _scene(args)
+    try:
+        track = read_track(args.track, centre=(args.x0, args.y0))
+    except (OSError, TrackError) as err:
+        print(f"capsym fit: {err}", file=sys.stderr)
+        return 2
+    try:
+        fit = infer(track, boot=args.boot, **scene)
+        slope = loglog_slope(track)
+    except (ValueError, RuntimeError) as err:
+        print(f"capsym fit: {err}", file=sys.stderr)
+        return 2
+    print(f"{track.source}: {track.t.size} points, L from {track.L[0]:.4g} to {track.L[-1]:.4g} m")
+    print(fit.summary())
+    print(f"energy dissipated along the path: {to_kT(fit.W[-1]):.3g} kT")
+    print(f"log-log slope against t_c - t: {slope.n:.4f} +- {slope.n_err:.4f} (the paper's law: 0.25)")
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.5))
+        left.plot(fit.X, to_kT(fit.W), ".", label="track")
+        left.set(xlabel="dc0(L) - dc0(L0) (1/m)", ylabel="energy dissipated (kT)")
+        right.loglog(slope.tc - track.t, track.L, ".")
+        right.set(xlabel="t_c - t (s)", ylabel="L (m)", title=f"slope {slope.n:.3f}")
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=120)
+        print(f"wrote {args.plot}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="capsym", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -192,6 +306,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("what", nargs="?", default="all", choices=["all", *TABLES])
     p.add_argument("--points", type=int, default=10**6, help="points for the numeric benchmark")
     p.set_defaults(run=_bench)
+    p = sub.add_parser("migrate", help="a particle's path towards a micropost, under both closures")
+    _particle_args(p)
+    p.add_argument("--L0", type=float, default=6e-4, help="starting distance from the post's centre, m")
+    p.add_argument("--h", type=float, default=25e-9, help="quadrupole amplitude, m (default 25e-9)")
+    p.add_argument("--time", type=float, default=600.0, help="duration, s (default 600)")
+    p.add_argument("--points", type=int, default=61, help="output times (default 61)")
+    p.set_defaults(run=_migrate)
+    p = sub.add_parser("fit", help="infer h_p from a tracked trajectory (CSV: t,L or t,x,y)")
+    p.add_argument("track", help="CSV file with a header: t and L, or t, x and y")
+    _particle_args(p)
+    p.add_argument("--x0", type=float, default=0.0, help="x of the post's centre (with x,y columns)")
+    p.add_argument("--y0", type=float, default=0.0, help="y of the post's centre")
+    p.add_argument("--boot", type=int, default=100, help="bootstrap replicates for the uncertainty")
+    p.set_defaults(run=_fit)
     args = parser.parse_args(argv)
     return args.run(args)
 

@@ -156,7 +156,8 @@ def host_constants(*, Rm, psi, Hm, Rring, lc) -> HostConstants:
         raise ValueError("lc must be finite for the exact host's constants")
     sp = _special()
     xm, xr = Rm / lc, Rring / lc
-    q = np.exp(xm - xr)
+    with np.errstate(under="ignore"):
+        q = np.exp(xm - xr)
     i1m, k0m, k1m, k0r = sp.ive(1, xm), sp.kve(0, xm), sp.kve(1, xm), sp.kve(0, xr)
     di = _di0(xr, xm, xr)  # exp(-xr)(I0(xr) - I0(xm))
     dk = k0r * q - k0m  # exp(xm)(K0(xr) - K0(xm))
