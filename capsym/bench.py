@@ -195,12 +195,62 @@ def functions_table(points: int = 10**6, checked: int = 200) -> str:
     )
 
 
+def migration_table(points: int = 10**6, seeds: int = 10) -> str:
+    """h_p recovered from synthetic noisy tracks (200 points, 5 um disk, 100 um post) under each
+    closure, against the noise; and the exact host's speed and error against mpmath."""
+    from capsym import micropost, migration
+    from capsym.track import Track, infer
+
+    kw = {"a": 5e-6, "gamma": 0.05, "mu": 3e-3, "Cd": 10.0, "Rm": 1e-4, "psi": 0.28}
+    h = 25e-9
+    rows = []
+    for closure in ("paper", "pinned"):
+        path = migration.trajectory(np.linspace(0, 300, 200), L0=6e-4, h=h, closure=closure, **kw)
+        for noise in (0.0, 0.3e-6, 1e-6, 3e-6):
+            rng = np.random.default_rng(0)
+            got, errs = [], []
+            for _ in range(seeds):
+                fit = infer(Track(path.t, path.L + rng.normal(0, noise, path.L.size)), boot=30, **kw)
+                value, err = (
+                    (fit.h_paper, fit.h_paper_err) if closure == "paper" else (fit.h_pinned, fit.h_pinned_err)
+                )
+                got.append(value / h - 1)
+                errs.append(err / h)
+            rows.append(
+                [
+                    closure,
+                    f"{noise * 1e6:.1f} um",
+                    f"{np.mean(got):+.2%}",
+                    f"{np.std(got):.2%}",
+                    f"{np.nanmean(errs):.2%}",
+                ]
+            )
+    recovery = _table(
+        ["track made with", "position noise", "mean error of h_p", "spread", "reported +-"], rows
+    )
+    import mpmath
+
+    L = np.geomspace(1.0, 4000.0, points)
+    host = {"Rm": 1.0, "psi": 0.3, "Hm": 3.0, "Rring": 4000.0, "lc": 1000.0}
+    seconds = _best(lambda: micropost.deviatoric_curvature(L, **host), repeat=3)
+    sample = L[:: max(1, points // 200)]
+    fast = micropost.deviatoric_curvature(sample, **host)
+    slow = micropost.deviatoric_curvature(sample, **host, dps=40)
+    worst = max(abs(float(mpmath.mpf(f) / s - 1)) for f, s in zip(fast, slow, strict=True))
+    speed = _table(
+        ["exact host, deviatoric curvature", "time per point", "max rel. error vs mpmath (40 digits)"],
+        [[f"{points} points, Rring/lc = 4", f"{seconds / points * 1e9:.0f} ns", f"{worst:.1e}"]],
+    )
+    return recovery + "\n\n" + speed
+
+
 #: name -> table(points), in the order ``capsym bench`` prints them
 TABLES = {
     "check": lambda points: check_speed(),
     "import": lambda points: import_speed(),
     "numeric": numeric_speed,
     "functions": functions_table,
+    "migration": migration_table,
 }
 
 

@@ -125,12 +125,34 @@ def read_track(path, *, centre=(0.0, 0.0)) -> Track:
     return Track(data[:, 0], L, name)
 
 
-def _window(n: int, window: int | None) -> int:
-    w = window if window is not None else max(7, (n // 25) | 1)
-    w = min(w if w % 2 else w + 1, n if n % 2 else n - 1)
-    if w < 5:
-        raise ValueError("window must be >= 5 points")
-    return w
+def _odd(w: int, n: int) -> int:
+    return min(w if w % 2 else w + 1, n if n % 2 else n - 1)
+
+
+def _window(L: np.ndarray, window: int | None) -> int:
+    """The given window, or the widest (up to n/4) whose residuals are what the noise explains.
+
+    A window too wide for the path's curvature leaves residuals larger than the noise
+    (estimated from second differences); that bias is invisible to the bootstrap, so such
+    windows are not taken.
+    """
+    from scipy.signal import savgol_filter
+
+    n = L.size
+    if window is not None:
+        w = _odd(int(window), n)
+        if w < 5:
+            raise ValueError("window must be >= 5 points")
+        return w
+    sigma = _noise(L)
+    best = _odd(7, n)
+    for w in range(9, max(9, n // 4) + 1, 2):
+        w = _odd(w, n)
+        residual = L - savgol_filter(L, w, 3)
+        expected = sigma * math.sqrt(max(w - 4, 1) / w)
+        if math.sqrt(float(np.mean(residual**2))) <= 1.3 * expected + 1e-12 * float(np.max(np.abs(L))):
+            best = w
+    return best
 
 
 def _smooth(track: Track, window: int | None):
@@ -140,7 +162,7 @@ def _smooth(track: Track, window: int | None):
     dt = np.diff(track.t)
     if np.ptp(dt) > 1e-6 * np.mean(dt):
         return track.L, -np.gradient(track.L, track.t)
-    w = _window(track.t.size, window)
+    w = _window(track.L, window)
     L = savgol_filter(track.L, w, 3)
     U = -savgol_filter(track.L, w, 3, deriv=1, delta=float(np.mean(dt)))
     return L, U

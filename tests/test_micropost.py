@@ -1,7 +1,5 @@
 """The micropost host: the derivations, and the numeric host against mpmath."""
 
-import math
-
 import mpmath
 import numpy as np
 import pytest
