@@ -323,6 +323,17 @@ def log_gradient(d: Derivation):
 def force(d: Derivation):
     value = d.use("curvature_energy.force").rhs
     printed = GAMMA * sp.pi * A**2 * (h_qp / 2) * _GRADIENT
+    d.step(
+        d.use("curvature_energy.force_paper").rhs.subs(alpha, 0),
+        printed,
+        rule="the printed force is -dE/dL of the printed energy (curvature_energy.force_paper) at alpha = 0",
+    )
+    d.step(
+        value.subs(alpha, 0) - printed,
+        GAMMA * sp.pi * A**2 * (h_qp / 2 - A**2 * dc0 / 4) * _GRADIENT,
+        rule="the consistent force (curvature_energy.force) exceeds it by the second half of the coupling, "
+        "less the gradient of the pinning cost",
+    )
     return d.result(
         sp.Symbol("F_curvature"),
         value,
