@@ -30,6 +30,7 @@ MODULES = (
     "curvature_energy",
     "asymptotics",
     "electrostatics",
+    "micropost",
     "greens",
 )
 
