@@ -95,7 +95,12 @@ def _zero(expr: sp.Expr) -> bool:
             return True
     # simplify may return an equivalent expression that is not literally 0 (e.g. a
     # Piecewise); only an exact 0 counts.
-    return sp.simplify(expr) == 0
+    if sp.simplify(expr) == 0:
+        return True
+    # trigonometric and hyperbolic functions of the same arguments mixed (a conformal map):
+    # in exponentials they become rational functions
+    hyperbolic = (sp.sinh, sp.cosh, sp.tanh, sp.coth, sp.cot, sp.tan)
+    return any(expr.has(f) for f in hyperbolic) and sp.simplify(sp.together(expr.rewrite(sp.exp))) == 0
 
 
 def is_zero(expr: sp.Basic) -> bool:

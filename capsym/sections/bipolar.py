@@ -71,15 +71,19 @@ def focus(d: Derivation):
         rule="bipolar coordinates: the conformal map z = i zeta cot((u + i v)/2)",
     )
     denominator = sp.cosh(v) - sp.cos(u)
-    d.step(sp.re(z), zeta * sp.sinh(v) / denominator, rule="its real part is eq. x-el", by=Check.NUMERIC)
-    d.step(sp.im(z), zeta * sp.sin(u) / denominator, rule="its imaginary part is eq. y-el", by=Check.NUMERIC)
+    split = d.step(
+        z,
+        sp.I * zeta * (sp.sin(u) - sp.I * sp.sinh(v)) / denominator,
+        rule="cot((u + i v)/2) in real and imaginary parts",
+    )
+    d.step(sp.re(split), zeta * sp.sinh(v) / denominator, rule="its real part is eq. x-el")
+    d.step(sp.im(split), zeta * sp.sin(u) / denominator, rule="its imaginary part is eq. y-el")
     v0 = sp.Symbol("v_0", positive=True)
     x, y = zeta * sp.sinh(v0) / (sp.cosh(v0) - sp.cos(u)), zeta * sp.sin(u) / (sp.cosh(v0) - sp.cos(u))
     d.step(
         (x - zeta * sp.cosh(v0) / sp.sinh(v0)) ** 2 + y**2,
         zeta**2 / sp.sinh(v0) ** 2,
         rule="v = v_0 is the circle of centre zeta coth v_0 and radius zeta / |sinh v_0|",
-        by=Check.NUMERIC,
     )
     radius = d.solve(sp.Eq(zeta / sp.sinh(s), A), zeta, rule="particle 2 is v = s: radius zeta / sinh s = a")
     centre = d.step(
@@ -115,13 +119,21 @@ def focus(d: Derivation):
 @_bipolar("bipolar.laplacian", title="The Laplacian in bipolar coordinates")
 def laplacian(d: Derivation):
     w = sp.Symbol("w")
-    derivative = sp.diff(sp.I * zeta * sp.cot(w / 2), w)
-    scale = d.step(
-        sp.Abs(derivative.subs(w, u + sp.I * v)) ** 2,
-        zeta**2 / (sp.cosh(v) - sp.cos(u)) ** 2,
-        rule="the map is conformal: the scale factor is |dz/dw|^2",
-        by=Check.NUMERIC,
+    derivative = d.step(
+        sp.diff(sp.I * zeta * sp.cot(w / 2), w), -sp.I * zeta / (2 * sp.sin(w / 2) ** 2), rule="dz/dw"
     )
+    half = (u + sp.I * v) / 2
+    modulus = d.step(
+        sp.expand_complex(sp.sin(half) * sp.sin(half.conjugate())),
+        (sp.cosh(v) - sp.cos(u)) / 2,
+        rule="|sin((u + i v)/2)|^2 = (cosh v - cos u)/2",
+    )
+    scale = d.step(
+        (zeta / 2) ** 2 / modulus**2,
+        zeta**2 / (sp.cosh(v) - sp.cos(u)) ** 2,
+        rule="the map is conformal: the scale factor is |dz/dw|^2 = zeta^2 / (4 |sin(w/2)|^4)",
+    )
+    del derivative
     factor = d.step(
         1 / scale,
         (sp.cosh(v) - sp.cos(u)) ** 2 / zeta**2,
@@ -146,10 +158,9 @@ def contact_lines(d: Derivation):
     on2 = zeta * (1 + q * t) / (1 - q * t)
     on1 = zeta * (1 + t / q) / (1 - t / q)
     d.step(
-        (sp.I * zeta * sp.cot((u + sp.I * s) / 2)).subs(u, sp.Rational(7, 10)),
-        on2.subs({t: sp.exp(sp.I * sp.Rational(7, 10)), q: sp.exp(-s)}),
+        sp.I * zeta * sp.cot((u + sp.I * s) / 2),
+        on2.subs({t: sp.exp(sp.I * u), q: sp.exp(-s)}),
         rule="on v = s, z = zeta (1 + q t) / (1 - q t)",
-        by=Check.NUMERIC,
     )
     sizes = {zeta: A * (1 / q - q) / 2}
     centre = A * (1 / q + q) / 2  # r_12 / 2 = a cosh s
