@@ -127,22 +127,24 @@ def _sums(s, m):
 
     ``same`` weights m (coth(2ms) - 1) and ``cross`` weights m csch(2ms), both written with
     e^{-ms} so that no term overflows or cancels at any s; B_m and C_m are the Fourier
-    coefficients of the module docstring.  Shapes: s (...,), m (M,); sums (..., 6) in the
+    coefficients of the module docstring.  Shapes: s (...,) or a scalar, m (M,); sums in the
     order same BB, cross BB, same BC, cross BC, same CC, cross CC.
     """
-    s = s[..., None]
+    if np.ndim(s):
+        s = s[..., None]
     q = np.exp(-s)
     one_minus = -np.expm1(-2 * s)  # 1 - q^2, accurate near contact
     e = np.exp(-m * s)  # q^m
-    cross = 2 * m * e * e / -np.expm1(-4 * m * s)
-    same = cross * e * e
-    c = one_minus / q * e
-    b = c / q * ((m - 1) - (m + 1) * q * q)  # m (1 - q^2) - (1 + q^2), exact at m = 1
+    e2 = e * e
+    cross = (2 * m) * e2 / -np.expm1(-4 * m * s)
+    same = cross * e2
+    c = (one_minus / q) * e
+    b = c * ((m - 1) / q - (m + 1) * q)  # c / q ((m - 1) - (m + 1) q^2), exact at m = 1
     bb, bc, cc = b * b, b * c, c * c
     sums = [_dot(p, w) for p in (bb, bc, cc) for w in (same, cross)]
     last = (bb[..., -1] + np.abs(bc[..., -1])) * cross[..., -1]
     size = sum(np.abs(x) for x in sums) + 2 * _dot(np.abs(bc), cross)
-    return sums, last, size, b, c, e * e
+    return sums, last, size, b, c, e2
 
 
 def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offsets: bool):
@@ -211,7 +213,9 @@ def _far_coefficients():
     from capsym._generated import bipolar as generated
 
     # R and P are even in a / r12: keep the coefficients of eps^0, eps^2, ... for Horner
-    return generated.far_field_self_coefficients()[::2], generated.far_field_pair_coefficients()[::2]
+    # as Python floats: a scalar call then never touches an array
+    self_part, pair_part = generated.far_field_self_coefficients(), generated.far_field_pair_coefficients()
+    return tuple(float(c) for c in self_part[::2]), tuple(float(c) for c in pair_part[::2])
 
 
 def far_field(r12, a, h1, h2, alpha1, alpha2):
@@ -222,7 +226,16 @@ def far_field(r12, a, h1, h2, alpha1, alpha2):
     for c_self, c_pair in zip(self_part[::-1], pair_part[::-1], strict=True):
         r_sum, p_sum = r_sum * x + c_self, p_sum * x + c_pair
     # cos 2 alpha1 cos 2 alpha2 - sin sin, not cos 2(alpha1 + alpha2): no rounding of the sum
-    angle = np.cos(2 * alpha1) * np.cos(2 * alpha2) - np.sin(2 * alpha1) * np.sin(2 * alpha2)
+    if (
+        np.ndim(alpha1) == 0
+        and np.ndim(alpha2) == 0
+        and not np.iscomplexobj(alpha1)
+        and not np.iscomplexobj(alpha2)
+    ):
+        cos, sin = math.cos, math.sin
+    else:
+        cos, sin = np.cos, np.sin
+    angle = cos(2 * alpha1) * cos(2 * alpha2) - sin(2 * alpha1) * sin(2 * alpha2)
     energy = (h1 * h1 + h2 * h2) * r_sum + h1 * h2 * angle * p_sum
     # the coefficients grow by about 4 per power of x (convergence up to contact, x = 1/4):
     # the first neglected term is about 4 x times the last kept one
@@ -261,6 +274,8 @@ def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
 
     Works for complex r12 or alpha (the complex-step derivatives of ``capsym.pair``).
     """
+    if all(np.ndim(x) == 0 for x in (r12, a, h1, h2, alpha1, alpha2)):
+        return _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol)
     shape, (r12, a, h1, h2, alpha1, alpha2) = _broadcast(r12, a, h1, h2, alpha1, alpha2)
     s = strip_half_width(r12, a)
 
@@ -274,6 +289,20 @@ def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
     if free:
         _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2)
     return energy.reshape(shape), np.real(error).reshape(shape), np.reshape(count, shape)
+
+
+def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
+    """One point: Python and NumPy scalars throughout, no arrays but the modes."""
+    r12, a, h1, h2, alpha1, alpha2 = (
+        complex(x) if np.iscomplexobj(x) else float(x) for x in (r12, a, h1, h2, alpha1, alpha2)
+    )
+    if free and (a / r12).real <= FAR_FIELD:
+        energy, error = far_field(r12, a, h1, h2, alpha1, alpha2)
+        return energy, error, 0
+    s = strip_half_width(np.float64(r12) if isinstance(r12, float) else np.complex128(r12), a)
+    m_count = modes(float(s.real), tol)
+    energy, error = _solve_bucket(s, h1, h2, alpha1, alpha2, a, free, m_count, False)
+    return energy, float(np.real(error)), m_count
 
 
 def _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2):

@@ -162,7 +162,7 @@ def _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
     positive, real = Arg(0.0, lo_open=True), Arg()
     a = positive.validate("a", a, False)
     r12 = positive.validate("r12", r12, False)
-    if np.any(np.asarray(r12) <= 2 * np.asarray(a)):
+    if (r12 <= 2 * a) if np.ndim(r12) == 0 == np.ndim(a) else np.any(r12 <= 2 * a):
         raise ValueError("r12 must exceed 2a: the particles overlap")
     values = [
         real.validate(n, v, False)
