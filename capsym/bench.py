@@ -353,10 +353,27 @@ def pair_table(points: int = 10**4, figure: str | None = "capsym-bench-pair.png"
 def asymptotics_table(points: int = 10**5) -> str:
     """The composite near a micropost, orders 0, 1, 2: speed against error, for a particle at
     three and at six post radii (reference: multipole collocation with the post pinned)."""
+    import numpy as np
+
     from capsym.asymptotics import SCENE, composite_error_table
+    from capsym.greens import particle_near_post
 
     points = min(points, 10**5)
-    return "\n\n".join(composite_error_table(scene={**SCENE, "L0": L0}, points=points) for L0 in (3.0, 6.0))
+    tables = [composite_error_table(scene={**SCENE, "L0": L0}, points=points) for L0 in (3.0, 6.0)]
+    # the boundary-integral solution (ring at 100 R_m) as the exact reference
+    keys = ("a", "h_qp", "L0", "Rm", "psi", "Hm", "alpha")
+    for L0 in (3.0, 6.0):
+        scene = {**SCENE, "L0": L0}
+        sol = particle_near_post(Rring=100 * scene["Rm"], **{k: scene[k] for k in keys if k in scene})
+
+        def reference(x, y, sol=sol):
+            return sol.height(np.hypot(x, y), np.arctan2(y, x))
+
+        tables.append(
+            f"Reference: boundary-integral solution, ring at 100 R_m, L0 = {L0:g} R_m (error bound "
+            f"{sol.error:.1e}):\n\n" + composite_error_table(reference, scene=scene, points=points)
+        )
+    return "\n\n".join(tables)
 
 
 def electrostatics_table(points: int = 10**6, checked: int = 200) -> str:
