@@ -50,7 +50,7 @@ def test_a_failing_step_makes_check_exit_nonzero(monkeypatch, capsys):
     monkeypatch.setitem(
         registry._REGISTRY, "test.broken", registry.Entry("test.broken", "broken", "s", None, broken)
     )
-    assert main(["check", "--no-cache"]) == 1
+    assert main(["check"]) == 1  # the broken step is never cached
     assert "one is two" in capsys.readouterr().err
 
 
@@ -58,9 +58,10 @@ def test_generated_numeric_modules_are_fresh(session):
     assert codegen.stale(session) == [], "run `capsym codegen` and commit"
 
 
-def test_generated_latex_is_fresh_and_deterministic(session):
+def test_generated_latex_is_fresh_and_deterministic(session, check_cache):
     assert latex.stale(session=session) == [], "run `capsym latex` and commit"
-    assert latex.render(session) == latex.render(Session())
+    session.save()
+    assert latex.render(session) == latex.render(Session(check_cache))  # a second, independent session
 
 
 @pytest.mark.parametrize("cmd", [["latex", "--check"], ["codegen", "--check"]])

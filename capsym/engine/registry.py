@@ -109,12 +109,22 @@ class Session:
         self._cache[digest] = [outcome.check.value, outcome.detail]
         return outcome, False
 
+    def save_if_grown(self) -> None:
+        """Save the cache if it holds checks not yet written (cheap to call often)."""
+        if len(self._cache) != getattr(self, "_saved", -1):
+            self.save()
+
     def save(self) -> None:
+        self._saved = len(self._cache)
         if self._cache_path is None:
             return
         self._cache_path.parent.mkdir(parents=True, exist_ok=True)
+        try:  # merge: another session may have written checks meanwhile
+            on_disk = json.loads(self._cache_path.read_text())
+        except (OSError, ValueError):
+            on_disk = {}
         tmp = self._cache_path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(self._cache, sort_keys=True))
+        tmp.write_text(json.dumps({**on_disk, **self._cache}, sort_keys=True))
         tmp.replace(self._cache_path)
 
 
