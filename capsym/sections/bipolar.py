@@ -507,29 +507,43 @@ def _polynomial(coefficients, x):
 def _sympy_residuals(n: int, self_part: sp.Expr, pair_part: sp.Expr):
     """SymPy polynomials that vanish to O(q^n) if R(q)/pi and P(q)/pi are right (a check).
 
-    The finite sums are built from b_coefficient and c_coefficient; the tilt relief
-    (d (x^2 + y^2) - 2 o x y) / (d^2 - o^2) is cleared of its denominator, so only
-    polynomials are expanded.
+    The finite sums are built from b_coefficient and c_coefficient in SymPy's polynomial
+    ring over the rationals (code independent of the power-series helpers above); the tilt
+    relief (d (x^2 + y^2) - 2 o x y) / (d^2 - o^2) is cleared of its denominator, so only
+    polynomials are multiplied, truncated above q^n.
     """
-    bb, bc, cc = ({"s": 0, "c": 0} for _ in range(3))
+    ring, x_q = sp.ring("q", sp.QQ)
+
+    def cut(p):
+        return ring({k: c for k, c in p.items() if k[0] <= n})
+
+    def poly(expr):
+        return cut(ring(sp.expand(expr.subs(q, sp.Symbol("q")))))
+
+    bb, bc, cc = ({"s": ring(0), "c": ring(0)} for _ in range(3))
     for mode in range(1, n // 2 + 2):
-        b, c = b_coefficient(mode), c_coefficient(mode)
-        w_same = sum(2 * mode * q ** (4 * mode * j) for j in range(1, n // (4 * mode) + 2))
-        w_cross = sum(2 * mode * q ** (2 * mode * (2 * j + 1)) for j in range(n // (4 * mode) + 2))
-        for sums, product in ((bb, b * b), (bc, b * c), (cc, c * c)):
-            sums["s"] += product * w_same
-            sums["c"] += product * w_cross
+        b, c = poly(b_coefficient(mode)), poly(c_coefficient(mode))
+        w_same = sum((2 * mode * x_q ** (4 * mode * j) for j in range(1, n // (4 * mode) + 2)), ring(0))
+        w_cross = sum(
+            (2 * mode * x_q ** (2 * mode * (2 * j + 1)) for j in range(n // (4 * mode) + 2)), ring(0)
+        )
+        for sums, product in ((bb, cut(b * b)), (bc, cut(b * c)), (cc, cut(c * c))):
+            sums["s"] = cut(sums["s"] + product * w_same)
+            sums["c"] = cut(sums["c"] + product * w_cross)
     diag, off = 2 + cc["s"], cc["c"]
-    den = diag**2 - off**2
+    den = cut(diag * diag - off * off)
 
     def top(x, y):
-        return diag * (x**2 + y**2) - 2 * off * x * y
+        return cut(diag * cut(x * x + y * y) - 2 * off * cut(x * y))
 
+    r_part, p_part = poly(self_part), poly(pair_part)
     x = bc["c"] - bc["s"]
-    return (
-        2 * den * self_part - bb["s"] * den + top(bc["s"], bc["c"]),
-        2 * den * (pair_part + 2 * self_part - bb["s"] + bb["c"]) + top(x, -x),
+    # the last products are left untruncated: the step's series check discards their tails
+    residuals = (
+        2 * den * r_part - bb["s"] * den + top(bc["s"], bc["c"]),
+        2 * den * (p_part + 2 * r_part - bb["s"] + bb["c"]) + top(x, -x),
     )
+    return tuple(r.as_expr().subs(sp.Symbol("q"), q) for r in residuals)
 
 
 _CHECKED = 14  # the SymPy cross-check of the q-series runs to q^14
@@ -539,7 +553,7 @@ def _far_field(d: Derivation, which: int) -> sp.Expr:
     q_exact = _q_series(_SERIES)[which]
     truncated = [_polynomial(p[: _CHECKED + 1], q) for p in _q_series(_SERIES)]
     d.step(
-        sp.expand(_sympy_residuals(_CHECKED, *truncated)[which]),
+        _sympy_residuals(_CHECKED, *truncated)[which],
         0,
         rule="the energy of free particles as a series in q = e^{-s}: the quadrupole-quadrupole sums of "
         "bipolar.mode_energy with the Fourier coefficients of bipolar.fourier, the tilts eliminated "
