@@ -119,9 +119,7 @@ def focus(d: Derivation):
 @_bipolar("bipolar.laplacian", title="The Laplacian in bipolar coordinates")
 def laplacian(d: Derivation):
     w = sp.Symbol("w")
-    derivative = d.step(
-        sp.diff(sp.I * zeta * sp.cot(w / 2), w), -sp.I * zeta / (2 * sp.sin(w / 2) ** 2), rule="dz/dw"
-    )
+    d.step(sp.diff(sp.I * zeta * sp.cot(w / 2), w), -sp.I * zeta / (2 * sp.sin(w / 2) ** 2), rule="dz/dw")
     half = (u + sp.I * v) / 2
     modulus = d.step(
         sp.expand_complex(sp.sin(half) * sp.sin(half.conjugate())),
@@ -133,7 +131,6 @@ def laplacian(d: Derivation):
         zeta**2 / (sp.cosh(v) - sp.cos(u)) ** 2,
         rule="the map is conformal: the scale factor is |dz/dw|^2 = zeta^2 / (4 |sin(w/2)|^4)",
     )
-    del derivative
     factor = d.step(
         1 / scale,
         (sp.cosh(v) - sp.cos(u)) ** 2 / zeta**2,
