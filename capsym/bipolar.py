@@ -48,7 +48,7 @@ from functools import cache
 
 import numpy as np
 
-__all__ = ["PairSolution", "far_field", "interaction", "interaction_mp", "modes", "solve"]
+__all__ = ["PairSolution", "coefficients", "far_field", "interaction", "interaction_mp", "modes", "solve"]
 
 _EPS = np.finfo(float).eps
 
@@ -122,6 +122,19 @@ def _dot(x, y):
     return (x * y).sum(axis=-1) if np.iscomplexobj(x) else np.vecdot(x, y)
 
 
+def coefficients(s, m):
+    """(B_m, C_m, q^m) on the contact line v = s, modes m (result ``bipolar.fourier``).
+
+    Written so that every mode is accurate near contact (q -> 1) and far away (q -> 0):
+    C_m = (1 - q^2) q^{m-1} with 1 - q^2 = -expm1(-2s), and
+    B_m = C_m ((m - 1)/q - (m + 1) q), exact at m = 1 where B_1 = -2 q (1 - q^2).
+    """
+    q = np.exp(-s)
+    e = np.exp(-m * s)  # q^m
+    c = (-np.expm1(-2 * s) / q) * e
+    return c * ((m - 1) / q - (m + 1) * q), c, e
+
+
 def _sums(s, m):
     """The six interaction sums over modes 1..M, the last kept term and the terms' size.
 
@@ -132,26 +145,22 @@ def _sums(s, m):
     """
     if np.ndim(s):
         s = s[..., None]
-    q = np.exp(-s)
-    one_minus = -np.expm1(-2 * s)  # 1 - q^2, accurate near contact
-    e = np.exp(-m * s)  # q^m
+    b, c, e = coefficients(s, m)
     e2 = e * e
     cross = (2 * m) * e2 / -np.expm1(-4 * m * s)
     same = cross * e2
-    c = (one_minus / q) * e
-    b = c * ((m - 1) / q - (m + 1) * q)  # c / q ((m - 1) - (m + 1) q^2), exact at m = 1
     bb, bc, cc = b * b, b * c, c * c
     sums = [_dot(p, w) for p in (bb, bc, cc) for w in (same, cross)]
     last = (bb[..., -1] + np.abs(bc[..., -1])) * cross[..., -1]
     size = sum(np.abs(x) for x in sums) + 2 * _dot(np.abs(bc), cross)
-    return sums, last, size, b, c, e2
+    return sums, last, size
 
 
 def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offsets: bool):
     """Every output of ``solve`` at points sharing a mode count (s: shape (n,) or ())."""
     pi = np.pi
     m = np.arange(1.0, m_count + 1)
-    (ss_bb, sc_bb, ss_bc, sc_bc, ss_cc, sc_cc), last, size, b, c, decay = _sums(np.asarray(s), m)
+    (ss_bb, sc_bb, ss_bc, sc_bc, ss_cc, sc_cc), last, size = _sums(np.asarray(s), m)
     q = np.exp(-s)
     c1, s1, c2, s2 = np.cos(2 * alpha1), np.sin(2 * alpha1), np.cos(2 * alpha2), np.sin(2 * alpha2)
     energy = 0.5 * pi * ss_bb * (h1 * h1 + h2 * h2) - pi * sc_bb * (c1 * c2 - s1 * s2) * h1 * h2
@@ -186,9 +195,11 @@ def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offset
     error = error + 4 * _EPS * (np.abs(energy) + np.abs(pi * sc_bb * h1 * h2))  # rounding, angle factor too
     if not offsets:
         return energy, error
-    weight = np.sqrt(decay) / (1 + decay)  # 1 / (2 cosh m s)
-    # sum over m of the cosine coefficients on both lines / (2 cosh m s): h at u = v = 0
-    far = (h1 * c1 + h2 * c2) * _dot(b, weight) + (tp[1] - tp[0]) * _dot(c, weight)
+    # h at u = v = 0: the cosine coefficients on both lines summed with weight 1/(2 cosh m s);
+    # these terms fall only as q^{2m}, so twice the energy's modes
+    b_m, c_m, e = coefficients(s[..., None] if np.ndim(s) else s, np.arange(1.0, 2 * m_count + 1))
+    weight = e / (1 + e * e)
+    far = (h1 * c1 + h2 * c2) * _dot(b_m, weight) + (tp[1] - tp[0]) * _dot(c_m, weight)
     if free:
         # no net force: f0 + c1 = g0 + c2; and h(inf) = (f0 + c1) + far = 0
         offset1, offset2 = -far - f0, -far - g0

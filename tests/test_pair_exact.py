@@ -142,11 +142,25 @@ def test_fourier_coefficients_of_the_contact_lines():
     t = np.exp(1j * u)
     phi2 = np.angle(np.sinh(s) * (1 + q * t) / (1 - q * t) - np.cosh(s))
     phi1 = np.angle(np.sinh(s) * (q + t) / (q - t) + np.cosh(s))
-    _, _, _, b, c, _ = bipolar._sums(np.asarray(s), np.arange(1.0, 9))
+    b, c, _ = bipolar.coefficients(s, np.arange(1.0, 9))
     two2 = np.fft.rfft(np.exp(2j * phi2).real)[1:9] / n * 2
     one1 = np.fft.rfft(np.cos(phi1))[1:9] / n * 2
     np.testing.assert_allclose(two2.real, b, atol=1e-13)
     np.testing.assert_allclose(one1.real, -c, atol=1e-13)
+
+
+def test_coefficients_are_the_derived_ones(session):
+    # the float code's B_m against result bipolar.fourier at 30 digits, near contact to far away
+    import sympy as sp
+
+    from capsym.sections import bipolar as derived
+
+    closed = session.derive("bipolar.fourier").rhs
+    for s in (1e-4, 0.03, 1.0, 20.0):
+        b, _, _ = bipolar.coefficients(s, np.arange(1.0, 40))
+        q = sp.exp(-sp.Float(s, 30))
+        exact = [float(closed.subs({derived.q: q, derived.m: k}).evalf(30)) for k in range(1, 40)]
+        np.testing.assert_allclose(b, exact, rtol=1e-12, atol=1e-300)
 
 
 def test_mode_count_follows_the_gap():
@@ -183,3 +197,11 @@ def test_invalid_input(kwargs, message):
     args = {"r12": 3.0, "a": 1.0, "h1": 1.0, "h2": 1.0} | kwargs
     with pytest.raises(ValueError, match=message):
         pair.energy(args.pop("r12"), **args)
+
+
+def test_offsets_and_tilts_converge_with_the_energy():
+    r12 = 2 + np.array([1e-2, 1.0, 10.0])
+    coarse = pair.solve(r12, a=1.0, h1=1.0, h2=0.4, alpha1=0.3, alpha2=-0.2)
+    fine = pair.solve(r12, a=1.0, h1=1.0, h2=0.4, alpha1=0.3, alpha2=-0.2, tol=1e-15)
+    for name in ("offset1", "offset2", "tilt1", "tilt2"):
+        np.testing.assert_allclose(getattr(coarse, name), getattr(fine, name), rtol=1e-9, err_msg=name)
