@@ -117,9 +117,8 @@ def modes(s, tol: float):
     return np.ceil(2.0**level).astype(int)
 
 
-def _dot(x, y):
-    """Sum over the last axis of x y; vecdot conjugates, so complex steps take the slow road."""
-    return (x * y).sum(axis=-1) if np.iscomplexobj(x) else np.vecdot(x, y)
+def _multiply_sum(x, y):
+    return (x * y).sum(axis=-1)  # not vecdot, which conjugates a complex step
 
 
 def coefficients(s, m):
@@ -150,9 +149,10 @@ def _sums(s, m):
     cross = (2 * m) * e2 / -np.expm1(-4 * m * s)
     same = cross * e2
     bb, bc, cc = b * b, b * c, c * c
-    sums = [_dot(p, w) for p in (bb, bc, cc) for w in (same, cross)]
+    dot = _multiply_sum if np.iscomplexobj(e) else np.vecdot
+    sums = [dot(p, w) for p in (bb, bc, cc) for w in (same, cross)]
     last = (bb[..., -1] + np.abs(bc[..., -1])) * cross[..., -1]
-    size = sum(np.abs(x) for x in sums) + 2 * _dot(np.abs(bc), cross)
+    size = sum(np.abs(x) for x in sums) + 2 * dot(np.abs(bc), cross)
     return sums, last, size
 
 
@@ -199,7 +199,7 @@ def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offset
     # these terms fall only as q^{2m}, so twice the energy's modes
     b_m, c_m, e = coefficients(s[..., None] if np.ndim(s) else s, np.arange(1.0, 2 * m_count + 1))
     weight = e / (1 + e * e)
-    far = (h1 * c1 + h2 * c2) * _dot(b_m, weight) + (tp[1] - tp[0]) * _dot(c_m, weight)
+    far = (h1 * c1 + h2 * c2) * _multiply_sum(b_m, weight) + (tp[1] - tp[0]) * _multiply_sum(c_m, weight)
     if free:
         # no net force: f0 + c1 = g0 + c2; and h(inf) = (f0 + c1) + far = 0
         offset1, offset2 = -far - f0, -far - g0
@@ -285,7 +285,7 @@ def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
 
     Works for complex r12 or alpha (the complex-step derivatives of ``capsym.pair``).
     """
-    if all(np.ndim(x) == 0 for x in (r12, a, h1, h2, alpha1, alpha2)):
+    if all(isinstance(x, _SCALARS) for x in (r12, a, h1, h2, alpha1, alpha2)):
         return _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol)
     shape, (r12, a, h1, h2, alpha1, alpha2) = _broadcast(r12, a, h1, h2, alpha1, alpha2)
     s = strip_half_width(r12, a)
@@ -300,6 +300,9 @@ def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
     if free:
         _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2)
     return energy.reshape(shape), np.real(error).reshape(shape), np.reshape(count, shape)
+
+
+_SCALARS = (int, float, complex, np.number)
 
 
 def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
