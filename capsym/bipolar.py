@@ -140,19 +140,23 @@ def _sums(s, m):
     ``same`` weights m (coth(2ms) - 1) and ``cross`` weights m csch(2ms), both written with
     e^{-ms} so that no term overflows or cancels at any s; B_m and C_m are the Fourier
     coefficients of the module docstring.  Shapes: s (...,) or a scalar, m (M,); sums in the
-    order same BB, cross BB, same BC, cross BC, same CC, cross CC.
+    order same BB, cross BB, same BC, cross BC, same CC, cross CC.  Few array operations:
+    a scalar call is dominated by their fixed cost.
     """
     if np.ndim(s):
         s = s[..., None]
     b, c, e = coefficients(s, m)
     e2 = e * e
-    cross = (2 * m) * e2 / -np.expm1(-4 * m * s)
-    same = cross * e2
-    bb, bc, cc = b * b, b * c, c * c
+    e4 = e2 * e2
+    cross = (2 * m) * e2 / (1 - e4)  # 1 - e^{-4ms} is >= 1 - e^{-4s}: no cancellation to fear
+    same = cross * e2  # coth(2ms) - 1 = csch(2ms) e^{-2ms}
     dot = _multiply_sum if np.iscomplexobj(e) else np.vecdot
-    sums = [dot(p, w) for p in (bb, bc, cc) for w in (same, cross)]
-    last = (bb[..., -1] + np.abs(bc[..., -1])) * cross[..., -1]
-    size = sum(np.abs(x) for x in sums) + 2 * dot(np.abs(bc), cross)
+    b_cross, b_same, cc = b * cross, b * same, c * c
+    sums = [dot(b, b_same), dot(b, b_cross), dot(c, b_same), dot(c, b_cross), dot(cc, same), dot(cc, cross)]
+    last = (np.abs(b[..., -1] * b[..., -1]) + np.abs(b[..., -1] * c[..., -1])) * cross[..., -1]
+    # sum of the terms' magnitudes: exact for BB and CC, Cauchy-Schwarz for BC
+    absolute = [np.abs(x) for x in sums]
+    size = sum(absolute) + 2 * (np.sqrt(absolute[0] * absolute[4]) + np.sqrt(absolute[1] * absolute[5]))
     return sums, last, size
 
 
@@ -160,7 +164,7 @@ def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offset
     """Every output of ``solve`` at points sharing a mode count (s: shape (n,) or ())."""
     pi = np.pi
     m = np.arange(1.0, m_count + 1)
-    (ss_bb, sc_bb, ss_bc, sc_bc, ss_cc, sc_cc), last, size = _sums(np.asarray(s), m)
+    (ss_bb, sc_bb, ss_bc, sc_bc, ss_cc, sc_cc), last, size = _sums(s, m)
     q = np.exp(-s)
     c1, s1, c2, s2 = np.cos(2 * alpha1), np.sin(2 * alpha1), np.cos(2 * alpha2), np.sin(2 * alpha2)
     energy = 0.5 * pi * ss_bb * (h1 * h1 + h2 * h2) - pi * sc_bb * (c1 * c2 - s1 * s2) * h1 * h2
@@ -303,18 +307,24 @@ def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
 
 
 _SCALARS = (int, float, complex, np.number)
+_COMPLEX = (complex, np.complexfloating)
 
 
 def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
     """One point: Python and NumPy scalars throughout, no arrays but the modes."""
     r12, a, h1, h2, alpha1, alpha2 = (
-        complex(x) if np.iscomplexobj(x) else float(x) for x in (r12, a, h1, h2, alpha1, alpha2)
+        complex(x) if isinstance(x, _COMPLEX) else float(x) for x in (r12, a, h1, h2, alpha1, alpha2)
     )
     if free and (a / r12).real <= FAR_FIELD:
         energy, error = far_field(r12, a, h1, h2, alpha1, alpha2)
         return energy, error, 0
-    s = strip_half_width(np.float64(r12) if isinstance(r12, float) else np.complex128(r12), a)
-    m_count = modes(float(s.real), tol)
+    if isinstance(r12, float):
+        x = (r12 - 2 * a) / (2 * a)
+        s = math.log1p(x + math.sqrt(x * (x + 2)))
+        m_count = modes(s, tol)
+    else:
+        s = strip_half_width(np.complex128(r12), a)
+        m_count = modes(float(s.real), tol)
     energy, error = _solve_bucket(s, h1, h2, alpha1, alpha2, a, free, m_count, False)
     return energy, float(np.real(error)), m_count
 
