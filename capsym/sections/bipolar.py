@@ -19,6 +19,7 @@ from capsym.codegen import Numeric
 from capsym.engine import Check, Derivation, Symbol, Verdict, derivation
 from capsym.sections import PAPER
 from capsym.sections._common import GAMMA, A, described
+from capsym.sections.reflections import _PAIR, alpha1, alpha2, h1, h2, phi1, r12
 
 _bipolar = partial(derivation, section=PAPER["pair"], subsection="Exact solution in bipolar coordinate")
 
@@ -29,11 +30,7 @@ zeta = sp.Symbol("zeta", positive=True)
 q = sp.Symbol("q", positive=True)
 t = sp.Symbol("t")
 m = sp.Symbol("m", positive=True, integer=True)
-r12 = sp.Symbol("r_12", positive=True)
 f, g = sp.symbols("f_m g_m", real=True)
-h1, h2 = sp.symbols("h_qp1 h_qp2", real=True)
-alpha1, alpha2 = sp.symbols("alpha_1 alpha_2", real=True)
-phi1 = sp.Symbol("phi_1", real=True)
 epsilon = sp.Symbol("varepsilon", positive=True)  # a / r_12
 
 _SYMBOLS = (
@@ -44,22 +41,12 @@ _SYMBOLS = (
     Symbol(q, "e^{-s}", "1"),
     Symbol(t, "e^{i u}", "1"),
     Symbol(m, "Fourier mode number in u", "1"),
-    Symbol(r12, "distance between the particle centres", "m"),
     Symbol(f, "mode-m Fourier coefficient of the height on particle 1", "m"),
     Symbol(g, "mode-m Fourier coefficient of the height on particle 2", "m"),
-    Symbol(h1, "quadrupole amplitude of particle 1", "m"),
-    Symbol(h2, "quadrupole amplitude of particle 2", "m"),
-    Symbol(alpha1, "orientation of particle 1's quadrupole from the line of centres", "rad"),
-    Symbol(alpha2, "orientation of particle 2's quadrupole from the line of centres", "rad"),
-    Symbol(phi1, "polar angle about particle 1 from the line of centres", "rad"),
     Symbol(epsilon, "a / r_12", "1"),
+    *_PAIR[1:],  # phi_1, r_12, the orientations and amplitudes, as the reflections describe them
 )
 _SMALL = "|grad h| << 1 (small slopes)"
-
-
-def _hyperbolic_in_q(expr: sp.Expr) -> sp.Expr:
-    """cosh s, sinh s as (1/q +- q)/2: the identities below become rational in q."""
-    return expr.subs({sp.cosh(s): (1 / q + q) / 2, sp.sinh(s): (1 / q - q) / 2})
 
 
 @_bipolar("bipolar.focus", title="Bipolar coordinates fitted to the contact lines", label="x-el")
@@ -332,7 +319,7 @@ def boundary_data(d: Derivation):
     far = d.use("reflections.far_field").rhs
     tilt = sp.expand(far).coeff(reflections.r1, 1) * reflections.r1
     slope = d.step(
-        tilt.subs({reflections.r1: A, reflections.phi1: phi1}).subs(reflections.r12, r12),
+        tilt.subs(reflections.r1, A),
         2 * h2 * A**3 / r12**3 * sp.cos(phi1 + 2 * alpha2),
         rule="the neighbour's tilt term (reflections.far_field) on the contact line r_1 = a",
     )
@@ -578,6 +565,17 @@ def _far_field(d: Derivation, which: int) -> sp.Expr:
 _FAR = "a / r_12 < 1/2; the series converges like (2a / r_12)^{2k}"
 
 
+def _far_result(d: Derivation, name: str, series: sp.Expr):
+    value = sp.pi * GAMMA * series
+    return d.result(
+        sp.Symbol(name),
+        value,
+        symbols=described(*_SYMBOLS, among=value),
+        conditions=(_FAR, "free particles; Delta E = (h_1^2 + h_2^2) R + h_1 h_2 cos 2(alpha_1 + alpha_2) P"),
+        verdict=Verdict.NOT_PRINTED,
+    )
+
+
 @_bipolar("bipolar.far_field_self", title="Far-field series: each particle's image in its free neighbour")
 def far_field_self(d: Derivation):
     series = _far_field(d, 0)
@@ -592,14 +590,7 @@ def far_field_self(d: Derivation):
         "there: gamma pi Delta c_0^2 a^4 / 8 (curvature_energy.aligned) with Delta c_0 = 12 |h| a^2 / r_12^4 "
         "(reflections.neighbour_curvature), an independent derivation",
     )
-    value = sp.pi * GAMMA * series
-    return d.result(
-        sp.Symbol("R"),
-        value,
-        symbols=described(*_SYMBOLS, among=value),
-        conditions=(_FAR, "free particles; Delta E = (h_1^2 + h_2^2) R + h_1 h_2 cos 2(alpha_1 + alpha_2) P"),
-        verdict=Verdict.NOT_PRINTED,
-    )
+    return _far_result(d, "R", series)
 
 
 @_bipolar("bipolar.far_field_pair", title="Far-field series: the quadrupole-quadrupole interaction")
@@ -614,14 +605,7 @@ def far_field_pair(d: Derivation):
         leading,
         rule="its leading term is the method of reflections' pair energy (reflections.pair_energy)",
     )
-    value = sp.pi * GAMMA * series
-    return d.result(
-        sp.Symbol("P"),
-        value,
-        symbols=described(*_SYMBOLS, among=value),
-        conditions=(_FAR, "free particles; Delta E = (h_1^2 + h_2^2) R + h_1 h_2 cos 2(alpha_1 + alpha_2) P"),
-        verdict=Verdict.NOT_PRINTED,
-    )
+    return _far_result(d, "P", series)
 
 
 # -- numeric functions ------------------------------------------------------------------------
