@@ -93,6 +93,8 @@ class PairSolution:
 def strip_half_width(r12, a):
     """s = arccosh(r12 / 2a), accurate near contact (written for complex steps too)."""
     x = (r12 - 2 * a) / (2 * a)
+    if isinstance(x, float):  # a single point: no NumPy call
+        return math.log1p(x + math.sqrt(x * (x + 2)))
     return np.log1p(x + np.sqrt(x * (x + 2)))
 
 
@@ -233,33 +235,38 @@ def _far_coefficients():
     return tuple(float(c) for c in self_part[::2]), tuple(float(c) for c in pair_part[::2])
 
 
-def far_field(r12, a, h1, h2, alpha1, alpha2):
-    """(Delta E / gamma, error) of free particles from the exact series in a / r12 (to ^26)."""
+SERIES_ORDER = 26  # the far-field series is derived to (a / r12)^26
+
+
+def far_field(r12, a, h1, h2, alpha1, alpha2, order: int = SERIES_ORDER):
+    """(Delta E / gamma, error) of free particles from the exact series in a / r12 to ^order.
+
+    The error is the first neglected term of the series, or beyond the derived order the
+    geometric estimate of its tail (the coefficients grow by about 4 per power of
+    (a / r12)^2: the series converges up to contact, a / r12 = 1/2), plus rounding.
+    """
     self_part, pair_part = _far_coefficients()
+    keep = order // 2 + 1
     x = (a / r12) ** 2
     r_sum = p_sum = 0 * x
-    for c_self, c_pair in zip(self_part[::-1], pair_part[::-1], strict=True):
+    for c_self, c_pair in zip(self_part[keep - 1 :: -1], pair_part[keep - 1 :: -1], strict=True):
         r_sum, p_sum = r_sum * x + c_self, p_sum * x + c_pair
     # cos 2 alpha1 cos 2 alpha2 - sin sin, not cos 2(alpha1 + alpha2): no rounding of the sum
-    if (
-        np.ndim(alpha1) == 0
-        and np.ndim(alpha2) == 0
-        and not np.iscomplexobj(alpha1)
-        and not np.iscomplexobj(alpha2)
-    ):
+    if all(isinstance(y, float) for y in (alpha1, alpha2)):
         cos, sin = math.cos, math.sin
     else:
         cos, sin = np.cos, np.sin
     angle = cos(2 * alpha1) * cos(2 * alpha2) - sin(2 * alpha1) * sin(2 * alpha2)
     energy = (h1 * h1 + h2 * h2) * r_sum + h1 * h2 * angle * p_sum
-    # the coefficients grow by about 4 per power of x (convergence up to contact, x = 1/4):
-    # the first neglected term is about 4 x times the last kept one
-    last = (np.abs(h1 * h1 + h2 * h2) * abs(self_part[-1]) + np.abs(h1 * h2) * abs(pair_part[-1])) * np.abs(
-        x
-    ) ** 13
+    size, power = np.abs(h1 * h1 + h2 * h2), np.abs(h1 * h2)
+    if keep < len(self_part):
+        k = next(k for k in range(keep, len(self_part)) if self_part[k] or pair_part[k])
+        neglected = 2 * (size * abs(self_part[k]) + power * abs(pair_part[k])) * np.abs(x) ** k
+    else:
+        last = (size * abs(self_part[-1]) + power * abs(pair_part[-1])) * np.abs(x) ** (keep - 1)
+        neglected = 2 * last * 4 * np.abs(x) / (1 - 4 * np.abs(x))
     # rounding, including that of the angle factor, whose absolute error is ~eps
-    rounding = 4 * _EPS * (np.abs(energy) + np.abs(h1 * h2 * p_sum))
-    return energy, 2 * last * 4 * np.abs(x) / (1 - 4 * np.abs(x)) + rounding
+    return energy, neglected + 4 * _EPS * (np.abs(energy) + power * np.abs(p_sum))
 
 
 def _broadcast(*args):
@@ -318,13 +325,8 @@ def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
     if free and (a / r12).real <= FAR_FIELD:
         energy, error = far_field(r12, a, h1, h2, alpha1, alpha2)
         return energy, error, 0
-    if isinstance(r12, float):
-        x = (r12 - 2 * a) / (2 * a)
-        s = math.log1p(x + math.sqrt(x * (x + 2)))
-        m_count = modes(s, tol)
-    else:
-        s = strip_half_width(np.complex128(r12), a)
-        m_count = modes(float(s.real), tol)
+    s = strip_half_width(r12 if isinstance(r12, float) else np.complex128(r12), a)
+    m_count = modes(float(np.real(s)), tol)
     energy, error = _solve_bucket(s, h1, h2, alpha1, alpha2, a, free, m_count, False)
     return energy, float(np.real(error)), m_count
 

@@ -40,7 +40,7 @@ _METHODS = ("free", "paper", "reflections")
 _EPS = np.finfo(float).eps
 _STEP = 1e-30  # complex step: relative to r12, and in radians for the orientations
 
-_DERIVED_ORDERS = 26  # the exact far-field series (bipolar.far_field_*) is derived to (a/r12)^26
+_DERIVED_ORDERS = 26  # the exact far-field series (bipolar.far_field_*): capsym.bipolar.SERIES_ORDER
 
 
 def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, order=4, dps=None):
@@ -120,17 +120,14 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
 
 def _series(order, *, r12, a, h1, h2, alpha1, alpha2, gamma, dps):
     """The far-field series to (a/r12)^order, in float64 or at dps digits."""
-    from capsym._generated import bipolar as generated
-
     if dps is None:
-        self_c, pair_c = generated.far_field_self_coefficients(), generated.far_field_pair_coefficients()
-        # no float casts: complex steps (force, torque) pass through
-        eps = np.asarray(a) / np.asarray(r12)
-        h1, h2, gamma, alpha1, alpha2 = (np.asarray(x) for x in (h1, h2, gamma, alpha1, alpha2))
-        angle = np.cos(2 * alpha1) * np.cos(2 * alpha2) - np.sin(2 * alpha1) * np.sin(2 * alpha2)
-        r_sum = sum(self_c[k] * eps**k for k in range(order + 1))
-        p_sum = sum(pair_c[k] * eps**k for k in range(order + 1))
-        out = gamma * ((h1 * h1 + h2 * h2) * r_sum + h1 * h2 * angle * p_sum)
+        from capsym import bipolar
+
+        # arrays (the arguments may be lists); complex ones pass through for the complex steps
+        r12, a, h1, h2, alpha1, alpha2, gamma = (
+            np.asarray(v) for v in (r12, a, h1, h2, alpha1, alpha2, gamma)
+        )
+        out = gamma * bipolar.far_field(r12, a, h1, h2, alpha1, alpha2, order)[0]
         return out[()] if np.ndim(out) == 0 else out
     import mpmath
 
@@ -194,20 +191,6 @@ def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     return bipolar.PairSolution(**{**vars(sol), "energy": g * sol.energy, "error": g * sol.error})
 
 
-def _neglected(order, r12, a, h1, h2, gamma):
-    """Size of the first neglected terms of the far-field series after (a/r12)^order."""
-    from capsym._generated import bipolar as generated
-
-    self_c, pair_c = generated.far_field_self_coefficients(), generated.far_field_pair_coefficients()
-    eps = np.asarray(a) / np.real(r12)
-    if order >= _DERIVED_ORDERS:  # the coefficients grow by about 4 per power of eps^2
-        k, factor = _DERIVED_ORDERS, 4 * eps**2 / np.maximum(1 - 4 * eps**2, 1e-300)
-    else:
-        k, factor = next(k for k in range(order + 1, _DERIVED_ORDERS + 1) if self_c[k] or pair_c[k]), 1
-    size = np.abs(self_c[k]) * (h1 * h1 + h2 * h2) + np.abs(pair_c[k] * h1 * h2)
-    return 2 * np.abs(gamma) * size * eps**k * factor
-
-
 def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order=4):
     if method == "reflections":
         if (
@@ -216,13 +199,10 @@ def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order=4):
             or not 4 <= order <= _DERIVED_ORDERS
         ):
             raise ValueError(f"order must be an integer from 4 to {_DERIVED_ORDERS}; got {order!r}")
-        if order == 4:
-            e = -12 * np.pi * gamma * a**4 * h1 * h2 * np.cos(2 * (alpha1 + alpha2)) / r12**4
-        else:
-            e = _series(
-                order, r12=r12, a=a, h1=h1, h2=h2, alpha1=alpha1, alpha2=alpha2, gamma=gamma, dps=None
-            )
-        return e, _neglected(order, r12, a, h1, h2, gamma), 0
+        from capsym import bipolar
+
+        e, err = bipolar.far_field(r12, a, h1, h2, alpha1, alpha2, order)
+        return gamma * e, gamma * err, 0
     from capsym import bipolar
 
     e, err, modes = bipolar.interaction(r12, a, h1, h2, alpha1, alpha2, free=method == "free", tol=tol)
