@@ -13,10 +13,14 @@ is the closure consistent with the torque from the contact-line stress (this mod
 :func:`curvature_torque`, computed independently of any closure), with Dirichlet's principle
 for a flat pinned disk, and with the pair interaction; it gives
 
-    E = gamma pi a^4 H0^2 / 4 - gamma pi a^2 h dc0 cos 2 alpha + gamma pi dc0^2 a^4 / 8.
+    E = gamma pi a^4 H0^2 / 4 - gamma pi a^2 h dc0 cos 2 alpha + gamma pi dc0^2 a^4 / 8
+        - 2 gamma H0 V_d,
 
-Its mean-curvature term is derived in an explicit fixed-pressure ensemble (the grand
-potential gamma A + (p_V - p_L) V_liquid) for a thin disk-like particle.
+the last term being the pressure work on the liquid volume V_d the particle displaces
+(``displaced``).  The mean-curvature terms are derived in explicit ensembles: at fixed
+pressure (the grand potential gamma A + (p_V - p_L) V_liquid) and at fixed liquid volume,
+which agree as the interface grows.  For any particle that is not a thin disk the V_d term
+dominates: for a sphere half immersed it is 16 / (3 a H0) times the a^4 H0^2 term.
 
 ``closure="paper"`` gives the printed eqs. energy-221/energy-23,
 -gamma pi a^2 (3 a^2 H0^2 / 4 + h dc0 cos(2 alpha) / 2).  See ``capsym errata``.
@@ -29,6 +33,8 @@ and "Capillary curvature energy" (eqs. energy-22, energy-23); results
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from capsym._numeric import Arg, evaluate
 
@@ -55,7 +61,7 @@ def _args(dc0, a, h, alpha, gamma) -> dict:
     }
 
 
-def curvature_energy(dc0, *, a, h, alpha=0.0, gamma=1.0, H0=0.0, closure="pinned", dps=None):
+def curvature_energy(dc0, *, a, h, alpha=0.0, gamma=1.0, H0=0.0, displaced=0.0, closure="pinned", dps=None):
     """The curvature-dependent part of a trapped particle's energy.
 
     Add it to the planar trapping energy (:func:`capsym.trapping.pinned_trapping_energy`).
@@ -73,10 +79,16 @@ def curvature_energy(dc0, *, a, h, alpha=0.0, gamma=1.0, H0=0.0, closure="pinned
     gamma : array_like
         Interfacial tension, > 0.
     H0 : array_like
-        Mean curvature (1/length).
+        Mean curvature (1/length), positive where the interface curves towards the vapour
+        (the liquid below it).
+    displaced : array_like
+        Liquid volume the particle displaces on arrival (length^3): its volume below the
+        plane of its contact line if it comes from the vapour, minus its volume above that
+        plane if it comes from the liquid; 0 for a thin disk.  The printed energy has no
+        such term, so ``closure="paper"`` requires 0.
     closure : {"pinned", "paper"}
-        The derived energy (pinned far boundary, fixed pressure) or the printed one; see
-        the module docstring.
+        The derived energy (pinned far boundary; fixed pressure, or fixed volume on a
+        large interface) or the printed one; see the module docstring.
     dps : int, optional
         Evaluate in mpmath at this many digits.
 
@@ -96,6 +108,10 @@ def curvature_energy(dc0, *, a, h, alpha=0.0, gamma=1.0, H0=0.0, closure="pinned
     args = _args(dc0, a, h, alpha, gamma)
     closure = _closure(closure)
     mean_args = {"a": args["a"], "gamma": args["gamma"], "H0": (H0, _REAL)}
+    if closure == "pinned":
+        mean_args["displaced"] = (displaced, _REAL)
+    elif np.any(np.asarray(displaced) != 0):
+        raise ValueError("closure='paper' has no displaced-volume term: the printed energy-221 omits it")
     mean = evaluate("curvature_energy", f"mean_{closure}", mean_args, dps)
     coupling = evaluate("curvature_energy", f"coupling_{closure}", args, dps)
     return mean + coupling

@@ -116,10 +116,11 @@ def test_curvature_energy_against_the_result(session):
             al: RNG.uniform(-3, 3),
             g: RNG.uniform(0.1, 2),
             H0: RNG.uniform(-0.1, 0.1),
+            K.V_d: RNG.uniform(-0.5, 0.5),
             planar: 0,
         }
         ref = float(sp.N(r.rhs.subs(v), 30))
-        got = C.curvature_energy(v[dc], a=v[a], h=v[h], alpha=v[al], gamma=v[g], H0=v[H0])
+        got = C.curvature_energy(v[dc], a=v[a], h=v[h], alpha=v[al], gamma=v[g], H0=v[H0], displaced=v[K.V_d])
         assert math.isclose(got, ref, rel_tol=1e-13, abs_tol=1e-17)
         ref = float(sp.N(r.printed.subs(v), 30))
         got = C.curvature_energy(v[dc], a=v[a], h=v[h], alpha=0.0, gamma=v[g], H0=v[H0], closure="paper")

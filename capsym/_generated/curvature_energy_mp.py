@@ -6,11 +6,11 @@ Capillary curvature energy: the energy, torque and force of a particle in a curv
 import mpmath
 
 
-def mean_pinned_mp(a, gamma, H0):
+def mean_pinned_mp(a, gamma, H0, displaced):
     r"""Trapping energy on a curved interface: the derived form of result 'curved.trapping_energy' (fixed: \Delta E_{planar} = 0, \Delta c_0 = 0).
 
-    Arguments, in order: a, gamma, H0."""
-    return (mpmath.mpf(1)/mpmath.mpf(4))*mpmath.pi*H0**2*a**4*gamma
+    Arguments, in order: a, gamma, H0, displaced."""
+    return (mpmath.mpf(1)/mpmath.mpf(4))*mpmath.pi*H0**2*a**4*gamma - 2*H0*displaced*gamma
 
 
 def mean_paper_mp(a, gamma, H0):

@@ -13,7 +13,7 @@ from capsym.codegen import Numeric
 from capsym.engine import Check, Derivation, Symbol, Verdict, derivation
 from capsym.sections import PAPER
 from capsym.sections._common import GAMMA, PHI, A, R, described, eps
-from capsym.sections.curved import _HOST, _PARTICLE, H0, alpha, dc0, h_qp, host_field
+from capsym.sections.curved import _HOST, _PARTICLE, H0, V_d, alpha, dc0, h_qp, host_field
 
 _curvature = partial(derivation, section=PAPER["curvature_energy"])
 
@@ -166,7 +166,7 @@ NUMERIC = (
     Numeric(
         "mean_pinned",
         "curved.trapping_energy",
-        (("a", A), ("gamma", GAMMA), ("H0", H0)),
+        (("a", A), ("gamma", GAMMA), ("H0", H0), ("displaced", V_d)),
         fix={sp.Symbol(r"\Delta E_{planar}"): 0, dc0: 0},
     ),
     Numeric(

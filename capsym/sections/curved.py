@@ -11,6 +11,11 @@ angle first, as the paper does, it vanishes.  A pinned outer boundary (the distu
 vanishing on r = R, then R -> infinity) gives it a finite value instead; that closure is the
 one that agrees with the torque from the contact-line stress (module curvature_energy),
 with Dirichlet's principle for a flat pinned disk, and with the pair interaction.
+
+The mean curvature enters through an ensemble: at fixed pressure the grand potential
+gamma A + (p_V - p_L) V_liquid, at fixed liquid volume the area with a multiplier.  Both give
++gamma pi a^4 H_0^2 / 4 - 2 gamma H_0 V_d, where V_d is the liquid volume the particle
+displaces; at fixed volume only up to a cost that falls as R^-4.
 """
 
 from functools import partial
@@ -34,6 +39,7 @@ h_qp = sp.Symbol("h_qp", real=True)
 alpha = sp.Symbol("alpha", real=True)
 R_out = sp.Symbol("R", positive=True)  # the pinned outer boundary
 omega = sp.Symbol("omega_0", real=True)
+V_d = sp.Symbol("V_d", real=True)
 h_host = sp.Symbol("h_host")
 eta = sp.Symbol("eta")
 
@@ -301,9 +307,9 @@ def pressure_work(d: Derivation):
     work = d.step(
         dp * sp.Integral(integrand, (PHI, 0, 2 * sp.pi), (R, 0, A)),
         -GAMMA * sp.pi * A**2 * H0**2 * A**2 / 2,
-        rule="the pressure jump times the volume between the host and the shifted particle over the hole, "
-        "with the paper's sign (fixed pressure); the sign follows from the ensemble and the definition of "
-        "the volume change, which are taken from the paper here, not derived",
+        rule="the printed integral: the pressure jump times the volume between the host and the shifted "
+        "particle over the hole, with the paper's sign; derived in an explicit ensemble the sign is the "
+        "opposite (curved.mean_curvature_energy)",
         by=Check.INTEGRAL,
     )
     return d.result(
@@ -312,8 +318,8 @@ def pressure_work(d: Derivation):
         symbols=described(*_HOST[:1], among=work),
         conditions=(
             SMALL,
-            "fixed pressure jump, sign convention as printed (not derived)",
-            "the particle's own volume not counted",
+            "fixed pressure jump, the sign as printed",
+            "the particle's own volume not counted, as printed",
         ),
         printed=-GAMMA * sp.pi * A**2 * H0**2 * A**2 / 2,
         printed_tex=r"{\left({{h_{host}} - \frac{{{H_0}{a^2}}}{2}}\right){\rm{d}}A}  =  - {\gamma _{LV}\pi}{a^2}\frac{ H_0^2{a^2}}{2}.",
@@ -321,16 +327,33 @@ def pressure_work(d: Derivation):
     )
 
 
-@_curved("curved.mean_curvature_energy", title="Mean-curvature energy in an explicit fixed-pressure ensemble")
+_VOLUME = Symbol(
+    V_d,
+    "liquid volume the particle displaces on arrival: its volume below the plane of its contact line if it "
+    "comes from the vapour, minus its volume above that plane if it comes from the liquid (0 for a thin disk)",
+    "m^3",
+)
+
+
+def _hole_and_volume(jump: sp.Expr, w: sp.Expr) -> sp.Expr:
+    """Over the hole: the host's excess area removed, and the liquid gained up to the particle."""
+    host = H0 * R**2 / 2
+    return sp.Integral(
+        (-GAMMA * _dot(host, host) / 2 + jump * (w - host)) * R, (PHI, 0, 2 * sp.pi), (R, 0, A)
+    )
+
+
+@_curved("curved.mean_curvature_energy", title="Mean-curvature energy at fixed pressure")
 def mean_curvature_energy(d: Derivation):
     dp = sp.Symbol(r"\Delta p")  # p_vapour - p_liquid
     height = sp.Function("h")(x, y)
     density = GAMMA * (sp.diff(height, x) ** 2 + sp.diff(height, y) ** 2) / 2 + dp * height
     d.premise(
         sp.Symbol(r"\Omega"),
-        sp.Integral(density, x, y),
+        sp.Integral(density, x, y) - dp * V_d,
         rule="grand potential at fixed pressures, up to constants: gamma times the small-slope area plus "
-        "(p_V - p_L) times the liquid volume (liquid below the interface z = h)",
+        "(p_V - p_L) times the liquid volume (liquid below the interface z = h), of which the particle "
+        "takes V_d",
     )
     euler = sp.euler_equations(density, height, (x, y))[0].lhs
     host_xy = H0 * (x**2 + y**2) / 2
@@ -339,7 +362,7 @@ def mean_curvature_energy(d: Derivation):
         dp,
         rule="the host is stationary (Euler-Lagrange equation): Young-Laplace, p_V - p_L = 2 gamma H_0",
     )
-    w = sp.Symbol("omega", real=True)  # height of the particle's (flat, thin) contact line
+    w = sp.Symbol("omega", real=True)  # height of the particle's contact line
     host = H0 * R**2 / 2
     shift = d.premise(
         sp.Symbol(r"\eta_0"),
@@ -355,16 +378,13 @@ def mean_curvature_energy(d: Derivation):
         (PHI, 0, 2 * sp.pi),
         (R, A, R_out),
     )
-    inside = sp.Integral(
-        (-GAMMA * _dot(host, host) / 2 + jump * (w - host)) * R, (PHI, 0, 2 * sp.pi), (R, 0, A)
-    )
+    value = GAMMA * sp.pi * A**4 * H0**2 / 4 - 2 * GAMMA * H0 * V_d
     soft = GAMMA * sp.pi * (w - H0 * A**2 / 2) ** 2 / sp.log(R_out / A)
-    value = GAMMA * sp.pi * A**4 * H0**2 / 4
     total = d.step(
-        outside + inside,
+        outside + _hole_and_volume(jump, w) - jump * V_d,
         value + soft,
-        rule="change of the grand potential: the interface outside the particle, and over the hole the host's "
-        "excess area removed and the liquid gained up to the particle",
+        rule="change of the grand potential: the interface outside the particle, the hole, and the liquid "
+        "volume (gained up to the particle's contact line, less the particle's share V_d)",
         by=Check.INTEGRAL,
     )
     line_force = sp.Integral(GAMMA * sp.diff(host + shift, R).subs(R, A) * A, (PHI, 0, 2 * sp.pi))
@@ -372,28 +392,178 @@ def mean_curvature_energy(d: Derivation):
         line_force - jump * sp.pi * A**2,
         -sp.diff(total, w),
         rule="check by mechanics: the vertical force on the particle, the contact-line tension (m_z = dh/dr) "
-        "plus the pressure jump on its face, is -dOmega/domega at every R; with the printed sign of the "
-        "pressure work the two would differ by 2 Delta p pi a^2",
+        "plus the uniform pressures on its surface (net (p_L - p_V) pi a^2 whatever its shape), is "
+        "-dOmega/domega at every R; with the printed sign of the pressure work the two would differ by "
+        "2 Delta p pi a^2",
         by=Check.INTEGRAL,
     )
+    d.solve(
+        sp.Eq(sp.diff(total, w), 0),
+        w,
+        rule="a free particle settles where the vertical force vanishes: omega_0 = a^2 H_0 / 2, "
+        "curved.vertical_shift, at every R",
+        solution=d.use("curved.vertical_shift").rhs,
+    )
+    hole, volume = (
+        d.step(
+            sp.Integral(-GAMMA * _dot(host, host) / 2 * R, (PHI, 0, 2 * sp.pi), (R, 0, A)),
+            -GAMMA * sp.pi * A**4 * H0**2 / 4,
+            rule="term by term against energy-221, first the hole's excess area: as printed (eq. host-11)",
+            by=Check.INTEGRAL,
+        ),
+        d.step(
+            sp.Integral(jump * (A**2 * H0 / 2 - host) * R, (PHI, 0, 2 * sp.pi), (R, 0, A)),
+            GAMMA * sp.pi * A**4 * H0**2 / 2,
+            rule="the pressure work of the shifted particle: the liquid it gains raises the grand potential; "
+            "printed with the opposite sign",
+            by=Check.INTEGRAL,
+        ),
+    )
+    d.step(
+        hole + volume - jump * V_d + soft.subs(w, A**2 * H0 / 2),
+        value,
+        rule="and the pressure work on the displaced volume, -2 gamma H_0 V_d, which energy-221 does not have; "
+        "the interface outside costs nothing at omega_0",
+    )
+    d.step(
+        (jump * 2 * sp.pi * A**3 / 3) / (sp.pi * A**4 * H0**2 * GAMMA / 4),
+        16 / (3 * A * H0),
+        rule="for a sphere half immersed (V_d = 2 pi a^3 / 3) the displaced-volume term exceeds the a^4 H_0^2 "
+        "term by 16 / (3 a H_0) >> 1: it dominates for any particle that is not a thin disk",
+    )
     energy = d.step(
-        sp.Limit(total, R_out, sp.oo), value, rule="R -> infinity: the height omega costs nothing"
+        sp.Limit(total, R_out, sp.oo),
+        value,
+        rule="R -> infinity: at any fixed height the shift costs nothing",
     )
     return d.result(
         sp.Symbol(r"\Delta \Omega_{H_0}"),
         energy,
-        symbols=described(*_HOST[:1], among=energy),
-        conditions=(SMALL, "fixed pressures; a thin disk-like particle (its own volume does not change)"),
+        symbols=(*described(*_HOST[:1], among=energy), _VOLUME),
+        conditions=(SMALL, "fixed pressures", "a free particle (omega = omega_0), or R -> infinity"),
         printed=-GAMMA * sp.pi * A**2 * 3 * A**2 * H0**2 / 4,
         printed_tex=r"\Delta E = \Delta {E_{planar}} - {\gamma _{LV}}\pi {a^2}\left({\frac{{3{a^2}H_0^2}}{4} + \frac{{{h_{qp}}\Delta {c_0}}}{2}}\right),",
         verdict=Verdict.SUBTLE,
-        differs_by=GAMMA * sp.pi * A**4 * H0**2,
+        differs_by=GAMMA * sp.pi * A**4 * H0**2 - 2 * GAMMA * H0 * V_d,
         reason="In an explicit fixed-pressure ensemble (grand potential gamma A + (p_V - p_L) V_liquid, whose "
-        "stationarity is Young-Laplace) the mean-curvature energy is +gamma pi a^4 H_0^2 / 4 for any particle "
-        "height: the hole's excess area (-1/4) plus the liquid gained under the particle (+1/2); the printed "
-        "-3/4 takes the pressure work with the opposite sign, which would leave the particle a net vertical "
-        "force (contact-line tension plus pressure) at its equilibrium height. At fixed volume the same holds for a large "
-        "interface (the displaced volume spreads over it at cost Delta p Delta V).",
+        "stationarity is Young-Laplace) the mean-curvature energy is +gamma pi a^4 H_0^2 / 4 - 2 gamma H_0 V_d: "
+        "the hole's excess area (-1/4, as printed) plus the liquid gained under the shifted particle (+1/2; "
+        "printed -1/2, a sign that would leave the particle a net vertical force at its equilibrium height), "
+        "plus the pressure work on the liquid volume V_d the particle displaces, which the paper omits and "
+        "which dominates unless the particle is a thin disk. At fixed volume the same energy holds up to "
+        "a cost that vanishes as R^-4 (curved.fixed_volume_energy).",
+    )
+
+
+@_curved("curved.fixed_volume_energy", title="Mean-curvature energy at fixed liquid volume")
+def fixed_volume_energy(d: Derivation):
+    height = sp.Function("h")(x, y)
+    lam = sp.Symbol("lambda", real=True)  # the multiplier of the volume constraint
+    density = GAMMA * (sp.diff(height, x) ** 2 + sp.diff(height, y) ** 2) / 2 + lam * height
+    d.premise(
+        sp.Symbol("F"),
+        sp.Integral(density, x, y) - lam * (V_d + sp.Symbol("V_L")),
+        rule="at fixed liquid volume V_L the energy is gamma times the small-slope area; lambda is the "
+        "multiplier of the constraint that the region below the interface holds V_L + V_d",
+    )
+    euler = sp.euler_equations(density, height, (x, y))[0].lhs
+    H = sp.Symbol("H", real=True)
+    d.solve(
+        sp.Eq(euler.subs(height, H * (x**2 + y**2) / 2).doit(), 0),
+        lam,
+        rule="stationary: the interface keeps a uniform mean curvature H, and lambda = 2 gamma H is the "
+        "pressure jump it adjusts to",
+    )
+    ell = sp.Symbol("ell", positive=True)  # ln(R/a)
+    outer = A * sp.exp(ell)
+    dH, c = sp.Symbol(r"\delta H", real=True), sp.Symbol("c", real=True)
+    w = sp.Symbol(r"\tilde\omega", real=True)  # the particle's height above the host's, omega - a^2 H_0 / 2
+    eta = d.premise(
+        sp.Symbol("eta"),
+        dH * (R**2 - outer**2) / 2 + c * (sp.log(R / A) - ell),
+        rule="the disturbance h - h_host on a < r < R = a e^ell: axisymmetric, zero on the pinned outer "
+        "circle, with Laplacian 2 (H - H_0) = 2 delta H",
+    )
+    d.step(laplacian_polar(eta, evaluate=False), 2 * dH, rule="eta has the uniform Laplacian 2 delta H")
+    d.step(eta.subs(R, outer), 0, rule="eta vanishes on the outer circle")
+    c_value = d.solve(sp.Eq(eta.subs(R, A), w), c, rule="eta meets the contact line at omega - a^2 H_0 / 2")
+    host = H0 * R**2 / 2
+    volume = sp.Integral(eta * R, (PHI, 0, 2 * sp.pi), (R, A, outer))
+    displaced = V_d - sp.pi * A**2 * w - sp.pi * A**4 * H0 / 4
+    dH_value = d.solve(
+        sp.Eq(volume.doit().subs(c, c_value), displaced),
+        dH,
+        rule="the liquid volume is unchanged: the disturbance holds what the particle adds, V_d, less the "
+        "liquid up to the particle (pi a^2 omega) net of the host's volume over the hole (pi a^4 H_0 / 4)",
+    )
+    coupling = d.step(
+        sp.Integral(_dot(host, eta) * R, (PHI, 0, 2 * sp.pi), (R, A, outer)).subs(c, c_value),
+        -2 * sp.pi * A**2 * H0 * w - 2 * H0 * volume.subs(c, c_value),
+        rule="Green's first identity with Laplacian(h_host) = 2 H_0: the coupling to the host is a contact-line "
+        "term and the disturbance's volume, whatever the shape of eta",
+        by=Check.INTEGRAL,
+    )
+    value = d.use("curved.mean_curvature_energy").rhs
+    dirichlet = sp.Symbol("D")
+    hole = sp.Integral(-GAMMA * _dot(host, host) / 2 * R, (PHI, 0, 2 * sp.pi), (R, 0, A))
+    d.step(
+        GAMMA * coupling.subs(volume.subs(c, c_value), displaced) + hole + dirichlet,
+        value + dirichlet,
+        rule="the area change: the coupling on the constraint, the hole, and the disturbance's own Dirichlet "
+        "energy D >= 0; so the fixed-volume energy is the fixed-pressure one plus D, exactly, for every R "
+        "and omega",
+        by=Check.INTEGRAL,
+    )
+    quadratic = d.step(
+        sp.Integral(GAMMA * _dot(eta, eta) / 2 * R, (PHI, 0, 2 * sp.pi), (R, A, outer)),
+        GAMMA
+        * sp.pi
+        * (dH**2 * A**4 * (sp.exp(4 * ell) - 1) / 4 + dH * c * A**2 * (sp.exp(2 * ell) - 1) + c**2 * ell),
+        rule="D for the disturbance",
+        by=Check.INTEGRAL,
+    )
+    added = sp.pi * H0 * A**4 - 4 * V_d
+    spread = d.step(
+        quadratic.subs(c, c_value).subs(dH, dH_value),
+        GAMMA
+        * (
+            ell * added**2
+            + 4 * sp.pi * A**2 * w * (sp.exp(2 * ell) - 1) * added
+            + 4 * sp.pi**2 * A**4 * w**2 * (sp.exp(4 * ell) - 1)
+        )
+        / (4 * sp.pi * A**4 * ((ell - 1) * sp.exp(4 * ell) + 2 * sp.exp(2 * ell) - ell - 1)),
+        rule="D on the constraint",
+    )
+    d.step(sp.Limit(spread, ell, sp.oo), 0, rule="it vanishes as R -> infinity at any height omega")
+    w_free = d.solve(
+        sp.Eq(sp.diff(spread, w), 0),
+        w,
+        rule="a free particle takes the height that minimises D (its vertical force vanishes)",
+    )
+    least = d.step(
+        spread.subs(w, w_free),
+        4 * GAMMA * (V_d - sp.pi * H0 * A**4 / 4) ** 2 / (sp.pi * (outer**4 - A**4)),
+        rule="the cost of spreading the volume the particle adds, V_d - pi a^4 H_0 / 4, over the pinned interface",
+    )
+    energy = value + least.subs(ell, sp.log(R_out / A))
+    d.step(
+        sp.Limit(energy, R_out, sp.oo),
+        value,
+        rule="R -> infinity: the fixed-volume energy is the fixed-pressure one (curved.mean_curvature_energy)",
+    )
+    return d.result(
+        sp.Symbol(r"\Delta F_{H_0}"),
+        energy,
+        symbols=(*described(*_HOST[:1], among=energy), _VOLUME, _SYMBOLS[-1]),
+        conditions=(
+            SMALL,
+            "fixed liquid volume",
+            "the interface pinned to the host on r = R",
+            "a free particle",
+        ),
+        verdict=Verdict.NOT_PRINTED,
+        reason="The two ensembles agree as the interface grows: at fixed volume the mean-curvature energy exceeds "
+        "the fixed-pressure one only by the cost of spreading the added volume, which falls as R^-4.",
     )
 
 
@@ -415,10 +585,11 @@ def trapping_energy(d: Derivation):
         planar + GAMMA * (hole.subs(H0, 0) + induced + cross + fifth) + mean,
         planar
         + GAMMA * sp.pi * A**4 * H0**2 / 4
+        - 2 * GAMMA * H0 * V_d
         - GAMMA * sp.pi * A**2 * h_qp * dc0 * sp.cos(2 * alpha)
         + GAMMA * sp.pi * dc0**2 * A**4 / 8,
         rule="gather the terms; the mean-curvature parts of the hole and the pressure work are in the "
-        "fixed-pressure energy",
+        "ensemble's energy (curved.mean_curvature_energy, curved.fixed_volume_energy)",
     )
     printed = planar - GAMMA * sp.pi * A**2 * (3 * A**2 * H0**2 / 4 + h_qp * dc0 / 2)
     return d.result(
@@ -427,12 +598,12 @@ def trapping_energy(d: Derivation):
         symbols=(
             Symbol(planar, "trapping energy on the planar interface, eqs. p1 and p2", "J"),
             *described(*_HOST[:2], *_PARTICLE, among=energy),
+            _VOLUME,
         ),
         conditions=(
             SMALL,
             "the far interface pinned to the host",
-            "fixed pressure",
-            "a thin disk-like particle",
+            "fixed pressure, or fixed volume on a large interface",
         ),
         printed=printed,
         printed_tex=r"\Delta E = \Delta {E_{planar}} - {\gamma _{LV}}\pi {a^2}\left({\frac{{3{a^2}H_0^2}}{4} + \frac{{{h_{qp}}\Delta {c_0}}}{2}}\right),",
@@ -440,9 +611,11 @@ def trapping_energy(d: Derivation):
         agrees_when={alpha: 0},
         differs_by=-GAMMA * sp.pi * A**2 * h_qp * dc0 / 2
         + GAMMA * sp.pi * dc0**2 * A**4 / 8
-        + GAMMA * sp.pi * A**4 * H0**2,
+        + GAMMA * sp.pi * A**4 * H0**2
+        - 2 * GAMMA * H0 * V_d,
         reason="With the fifth term closed consistently the coupling to the deviatoric curvature is "
         "-gamma pi a^2 h_qp Delta c_0 cos 2alpha, twice the printed value, and a flat pinned disk costs "
-        "+gamma pi Delta c_0^2 a^4 / 8; at fixed pressure the mean-curvature term is +gamma pi a^4 H_0^2 / 4, "
-        "not -3/4 (curved.mean_curvature_energy); the printed form also takes alpha = 0.",
+        "+gamma pi Delta c_0^2 a^4 / 8; the mean-curvature term is +gamma pi a^4 H_0^2 / 4, "
+        "not -3/4, and the pressure work on the volume V_d the particle displaces, -2 gamma H_0 V_d, is missing "
+        "(curved.mean_curvature_energy); the printed form also takes alpha = 0.",
     )
