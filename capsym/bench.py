@@ -291,7 +291,7 @@ def pair_table(points: int = 10**4, figure: str | None = "capsym-bench-pair.png"
 
     kw = {"a": 1.0, "h1": 1.0, "h2": 0.7, "alpha1": 0.3, "alpha2": 0.2}
     rows, curves = [], {}
-    for gap in (1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1e3):
+    for gap in (1e-3, 1e-2, 0.1, 1.0, 3.0, 6.0, 10.0, 100.0, 1e3):
         r12 = 2.0 + gap
         for method in ("free", "paper", "reflections"):
             e, err = pair.energy(r12, method=method, error=True, **kw)

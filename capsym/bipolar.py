@@ -36,12 +36,17 @@ Two formulations (see ``capsym.pair.solve``):
     integrals minus ``pi (h1^2 + h2^2)``.
 
 Truncation: every sum's terms decay like ``m^3 q^{4m}``; ``modes(s, tol)`` picks the
-number of modes from that rate, and the returned error estimate is the bound on the
-neglected tail plus the rounding of the terms kept.
+number of modes from that rate, with ``tol`` scaled to the interaction's size
+(``direct_tol``), and the returned error estimate is the bound on the neglected tail plus
+the rounding of the terms kept.  Free particles far enough apart take the exact far-field
+series instead (``far_field``), wherever its error estimate meets ``tol``: it is both more
+accurate there (the direct sums lose digits to the cancellation of each particle's fixed
+image with its tilt relief) and faster.
 """
 
 from __future__ import annotations
 
+import cmath
 import math
 from dataclasses import dataclass
 from functools import cache
@@ -106,12 +111,13 @@ def modes(s, tol: float):
     geometric tail factor).  Two fixed-point steps solve for M, which is then rounded up to
     one of a few levels (quarter octaves) so that a sweep of separations makes few groups.
     """
-    target = math.log(8 / tol)
     if isinstance(s, float):
+        target = math.log(8 / tol)
         m = max(target / (4 * s), 1.0)
         for _ in range(2):
             m = (target + 3 * math.log(m)) / (4 * s)
         return math.ceil(2.0 ** (math.ceil(math.log2(max(m, 4.0)) * 4) / 4))
+    target = np.log(8 / tol)
     m = np.maximum(target / (4 * s), 1.0)
     for _ in range(2):
         m = (target + 3 * np.log(m)) / (4 * s)
@@ -162,13 +168,54 @@ def _sums(s, m):
     return sums, last, size
 
 
+#: up to this many modes a single point's sums run in Python floats: a NumPy call on a
+#: short array costs about as much as a mode of the loop
+_LOOP_MODES = 48
+
+
+def _sums_loop(s, m_count: int):
+    """``_sums`` for one point (s a float or complex) and modes 1..m_count, in Python."""
+    exp, expm1 = (math.exp, math.expm1) if isinstance(s, float) else (cmath.exp, lambda z: cmath.exp(z) - 1)
+    q = exp(-s)
+    front = -expm1(-2 * s) / q
+    sums = [0.0] * 6
+    for m in range(1, m_count + 1):
+        e = exp(-m * s)
+        c = front * e
+        b = c * ((m - 1) / q - (m + 1) * q)
+        e2 = e * e
+        cross = 2 * m * e2 / (1 - e2 * e2)
+        same = cross * e2
+        bb, bc, cc = b * b, b * c, c * c
+        sums[0] += bb * same
+        sums[1] += bb * cross
+        sums[2] += bc * same
+        sums[3] += bc * cross
+        sums[4] += cc * same
+        sums[5] += cc * cross
+    last = (abs(b * b) + abs(b * c)) * cross
+    absolute = [abs(x) for x in sums]
+    size = sum(absolute) + 2 * (math.sqrt(absolute[0] * absolute[4]) + math.sqrt(absolute[1] * absolute[5]))
+    return sums, last, size
+
+
 def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offsets: bool):
     """Every output of ``solve`` at points sharing a mode count (s: shape (n,) or ())."""
-    pi = np.pi
-    m = np.arange(1.0, m_count + 1)
-    (ss_bb, sc_bb, ss_bc, sc_bc, ss_cc, sc_cc), last, size = _sums(s, m)
-    q = np.exp(-s)
-    c1, s1, c2, s2 = np.cos(2 * alpha1), np.sin(2 * alpha1), np.cos(2 * alpha2), np.sin(2 * alpha2)
+    pi = math.pi
+    point = not offsets and all(isinstance(x, float | complex) for x in (s, h1, h2, alpha1, alpha2))
+    if point:  # one point: Python scalars throughout
+        fn = math if all(isinstance(x, float) for x in (s, alpha1, alpha2)) else cmath
+        if m_count <= _LOOP_MODES:
+            sums, last, size = _sums_loop(s, m_count)
+        else:
+            sums, last, size = _sums(s, np.arange(1.0, m_count + 1))
+            sums, last, size = [x.item() for x in sums], last.item(), size.item()
+    else:
+        fn = np
+        sums, last, size = _sums(s, np.arange(1.0, m_count + 1))
+    ss_bb, sc_bb, ss_bc, sc_bc, ss_cc, sc_cc = sums
+    q = fn.exp(-s)
+    c1, s1, c2, s2 = fn.cos(2 * alpha1), fn.sin(2 * alpha1), fn.cos(2 * alpha2), fn.sin(2 * alpha2)
     energy = 0.5 * pi * ss_bb * (h1 * h1 + h2 * h2) - pi * sc_bb * (c1 * c2 - s1 * s2) * h1 * h2
     # linear coupling of the tilts (a p_j, a q_j) to the quadrupoles
     lin_p = (pi * (sc_bc * c2 * h2 - ss_bc * c1 * h1), pi * (ss_bc * c2 * h2 - sc_bc * c1 * h1))
@@ -184,7 +231,7 @@ def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offset
         energy = energy + 0.5 * (lin_p[0] * tp[0] + lin_p[1] * tp[1] + lin_q[0] * tq[0] + lin_q[1] * tq[1])
     else:
         # the printed dipoles (eqs. pinned_c1, pinned_c2) as a p_j; own energy, no tilt cost
-        dipole = 2 / (2 * np.cosh(s)) ** 3
+        dipole = 2 / (2 * fn.cosh(s)) ** 3
         tp = (-dipole * h2 * (c2 - s2), dipole * h1 * (c1 - s1))
         tq = (0 * tp[0], 0 * tp[1])
         diag = pi * ss_cc + pi
@@ -195,10 +242,10 @@ def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offset
     g0 = h2 * q * q * c2 - q * tp[1]
     if not free:
         energy = energy + pi * (g0 - f0) ** 2 / (2 * s)
-    ratio = np.exp(-4 * s) * (1 + 1 / m_count) ** 3  # bounds the ratio of successive terms
-    scale = pi * (np.abs(h1) + np.abs(h2)) ** 2
-    error = (np.abs(last) * ratio / (1 - ratio) + 8 * _EPS * np.abs(size)) * scale
-    error = error + 4 * _EPS * (np.abs(energy) + np.abs(pi * sc_bb * h1 * h2))  # rounding, angle factor too
+    ratio = abs(fn.exp(-4 * s)) * (1 + 1 / m_count) ** 3  # bounds the ratio of successive terms
+    scale = pi * (abs(h1) + abs(h2)) ** 2
+    error = (abs(last) * ratio / (1 - ratio) + 8 * _EPS * abs(size)) * scale
+    error = error + 4 * _EPS * (abs(energy) + abs(pi * sc_bb * h1 * h2))  # rounding, angle factor too
     if not offsets:
         return energy, error
     # h at u = v = 0: the cosine coefficients on both lines summed with weight 1/(2 cosh m s);
@@ -219,10 +266,23 @@ def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offset
     return energy, error, tilt1, tilt2, offset1, offset2, at_infinity, balance
 
 
-#: a / r12 at or below which free particles use the far-field series (bipolar.far_field_*):
-#: its first neglected term is then below 1e-16 of the energy, while the direct sums lose
-#: digits there to the cancellation of each particle's fixed image with its tilt relief
+#: a / r12 at or below which free particles always use the far-field series
+#: (bipolar.far_field_*): its first neglected term is then below 1e-16 of the energy
 FAR_FIELD = 0.05
+#: a / r12 above which the series is not tried: even at order 26 it is off by > 1e-7 there
+FAR_TRY = 0.3
+
+
+def direct_tol(r12, a, tol):
+    """The tolerance of the direct sums that makes ``tol`` relative to the interaction.
+
+    ``modes`` bounds each sum's tail relative to the particles' own energy scale,
+    pi (|h1| + |h2|)^2; the interaction of free particles is at least about 9 (a/r12)^8 of
+    that scale (its self part, 18 pi (h1^2 + h2^2) (a/r12)^8, dominates far away), so the
+    tail is bounded by that fraction of ``tol``.  It costs a few modes: M grows as ln(1/tol).
+    """
+    e = np.real(a / r12)
+    return tol * np.minimum(1.0, 9 * e**8)
 
 
 @cache
@@ -232,7 +292,12 @@ def _far_coefficients():
     # R and P are even in a / r12: keep the coefficients of eps^0, eps^2, ... for Horner
     # as Python floats: a scalar call then never touches an array
     self_part, pair_part = generated.far_field_self_coefficients(), generated.far_field_pair_coefficients()
-    return tuple(float(c) for c in self_part[::2]), tuple(float(c) for c in pair_part[::2])
+    self_part, pair_part = tuple(float(c) for c in self_part[::2]), tuple(float(c) for c in pair_part[::2])
+    # each series has terms of one sign, so |sum| is the sum of the terms' magnitudes (the
+    # rounding bound of far_field relies on it)
+    if min(self_part) < 0 or max(pair_part) > 0:
+        raise RuntimeError("far-field coefficients of mixed sign: regenerate capsym/_generated")
+    return self_part, pair_part
 
 
 SERIES_ORDER = 26  # the far-field series is derived to (a / r12)^26
@@ -241,9 +306,10 @@ SERIES_ORDER = 26  # the far-field series is derived to (a / r12)^26
 def far_field(r12, a, h1, h2, alpha1, alpha2, order: int = SERIES_ORDER):
     """(Delta E / gamma, error) of free particles from the exact series in a / r12 to ^order.
 
-    The error is the first neglected term of the series, or beyond the derived order the
-    geometric estimate of its tail (the coefficients grow by about 4 per power of
-    (a / r12)^2: the series converges up to contact, a / r12 = 1/2), plus rounding.
+    The error is twice the first neglected term of the series, or beyond the derived order
+    the geometric estimate of its tail (the coefficients grow by about 4 per power of
+    (a / r12)^2: the series converges up to contact, a / r12 = 1/2), plus a bound on the
+    rounding.
     """
     self_part, pair_part = _far_coefficients()
     keep = order // 2 + 1
@@ -258,15 +324,18 @@ def far_field(r12, a, h1, h2, alpha1, alpha2, order: int = SERIES_ORDER):
         cos, sin = np.cos, np.sin
     angle = cos(2 * alpha1) * cos(2 * alpha2) - sin(2 * alpha1) * sin(2 * alpha2)
     energy = (h1 * h1 + h2 * h2) * r_sum + h1 * h2 * angle * p_sum
-    size, power = np.abs(h1 * h1 + h2 * h2), np.abs(h1 * h2)
+    size, power, x_abs = abs(h1 * h1 + h2 * h2), abs(h1 * h2), abs(x)
     if keep < len(self_part):
         k = next(k for k in range(keep, len(self_part)) if self_part[k] or pair_part[k])
-        neglected = 2 * (size * abs(self_part[k]) + power * abs(pair_part[k])) * np.abs(x) ** k
+        neglected = 2 * (size * abs(self_part[k]) + power * abs(pair_part[k])) * x_abs**k
     else:
-        last = (size * abs(self_part[-1]) + power * abs(pair_part[-1])) * np.abs(x) ** (keep - 1)
-        neglected = 2 * last * 4 * np.abs(x) / (1 - 4 * np.abs(x))
-    # rounding, including that of the angle factor, whose absolute error is ~eps
-    return energy, neglected + 4 * _EPS * (np.abs(energy) + power * np.abs(p_sum))
+        last = (size * abs(self_part[-1]) + power * abs(pair_part[-1])) * x_abs ** (keep - 1)
+        neglected = 2 * last * 4 * x_abs / (1 - 4 * x_abs)
+    # rounding: Horner's bound 2 n eps on the sums of the terms' magnitudes (|r_sum|, |p_sum|:
+    # one sign each), and the angle factor's ~eps
+    r_abs, p_abs = abs(r_sum), abs(p_sum)
+    rounding = 2 * keep * (size * r_abs + power * p_abs) + 4 * (abs(energy) + power * p_abs)
+    return energy, neglected + _EPS * rounding
 
 
 def _broadcast(*args):
@@ -277,7 +346,7 @@ def _broadcast(*args):
 def _grouped(s, tol, compute, n_out):
     """Evaluate ``compute(index, m_count)`` on the points grouped by their mode count."""
     if s.size == 1:  # a scalar: numpy scalars, not 1-element arrays, are the fast path
-        count = modes(float(np.real(s[0])), tol)
+        count = modes(float(np.real(s[0])), float(np.ravel(tol)[0]))
         return compute(0, int(count)), count
     count = modes(np.real(s), tol)
     out = None
@@ -294,23 +363,28 @@ def _grouped(s, tol, compute, n_out):
 def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
     """(Delta E / gamma, error estimate, modes): the fast path of ``solve``; inputs validated.
 
-    Works for complex r12 or alpha (the complex-step derivatives of ``capsym.pair``).
+    Free particles take the far-field series wherever its error estimate is below ``tol``
+    of the energy (modes 0); elsewhere the direct sums, to ``direct_tol``.  Works for
+    complex r12 or alpha (the complex-step derivatives of ``capsym.pair``).
     """
     if all(isinstance(x, _SCALARS) for x in (r12, a, h1, h2, alpha1, alpha2)):
         return _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol)
     shape, (r12, a, h1, h2, alpha1, alpha2) = _broadcast(r12, a, h1, h2, alpha1, alpha2)
-    s = strip_half_width(r12, a)
+    energy = np.zeros(r12.shape, np.result_type(r12, a, h1, h2, alpha1, alpha2, float))
+    error, count = np.zeros(r12.shape), np.zeros(r12.shape, int)
+    rest = _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2)
+    if rest.size:
+        s, args = strip_half_width(r12[rest], a[rest]), [x[rest] for x in (h1, h2, alpha1, alpha2, a)]
 
-    def compute(i, m_count):
-        return _solve_bucket(s[i], h1[i], h2[i], alpha1[i], alpha2[i], a[i], free, m_count, False)
+        def compute(i, m_count):
+            h1_, h2_, alpha1_, alpha2_, a_ = (x[i] for x in args)
+            energy_, error_ = _solve_bucket(s[i], h1_, h2_, alpha1_, alpha2_, a_, free, m_count, False)
+            return energy_, np.real(error_)
 
-    if free and np.all(np.real(a / r12) <= FAR_FIELD):
-        energy, error = far_field(r12, a, h1, h2, alpha1, alpha2)
-        return energy.reshape(shape), error.reshape(shape), np.zeros(shape, int)
-    (energy, error), count = _grouped(s, tol, compute, 2)
-    if free:
-        _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2)
-    return energy.reshape(shape), np.real(error).reshape(shape), np.reshape(count, shape)
+        (energy[rest], error[rest]), count[rest] = _grouped(
+            s, direct_tol(r12[rest], a[rest], tol), compute, 2
+        )
+    return energy.reshape(shape), error.reshape(shape), count.reshape(shape)
 
 
 _SCALARS = (int, float, complex, np.number)
@@ -322,21 +396,35 @@ def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
     r12, a, h1, h2, alpha1, alpha2 = (
         complex(x) if isinstance(x, _COMPLEX) else float(x) for x in (r12, a, h1, h2, alpha1, alpha2)
     )
-    if free and (a / r12).real <= FAR_FIELD:
+    e = (a / r12).real
+    if free and e <= FAR_TRY:
         energy, error = far_field(r12, a, h1, h2, alpha1, alpha2)
-        return energy, error, 0
-    s = strip_half_width(r12 if isinstance(r12, float) else np.complex128(r12), a)
-    m_count = modes(float(np.real(s)), tol)
+        if e <= FAR_FIELD or error <= tol * abs(energy):
+            return energy, float(error), 0
+    s = (
+        strip_half_width(r12, a)
+        if isinstance(r12, float)
+        else complex(strip_half_width(np.complex128(r12), a))
+    )
+    m_count = modes(float(np.real(s)), tol * min(1.0, 9 * e**8))
     energy, error = _solve_bucket(s, h1, h2, alpha1, alpha2, a, free, m_count, False)
     return energy, float(np.real(error)), m_count
 
 
-def _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2):
-    """Overwrite the far points' energy and error with the series (in place)."""
-    far = np.flatnonzero(np.real(a / r12) <= FAR_FIELD)
-    if far.size:
-        energy[far], error[far] = far_field(r12[far], a[far], h1[far], h2[far], alpha1[far], alpha2[far])
-        count[far] = 0
+def _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2):
+    """Fill in the points the far-field series serves (in place); the indices of the rest."""
+    if not free:
+        return np.arange(r12.size)
+    e = np.real(a / r12)
+    tried = np.flatnonzero(e <= FAR_TRY)
+    if tried.size:
+        far, far_error = far_field(r12[tried], a[tried], h1[tried], h2[tried], alpha1[tried], alpha2[tried])
+        good = (e[tried] <= FAR_FIELD) | (far_error <= tol * np.abs(far))
+        energy[tried[good]], error[tried[good]] = far[good], far_error[good]
+        served = np.zeros(r12.size, bool)
+        served[tried[good]] = True
+        return np.flatnonzero(~served)
+    return np.arange(r12.size)
 
 
 def solve(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float) -> PairSolution:
@@ -347,12 +435,15 @@ def solve(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float) -> PairSolu
     def compute(i, m_count):
         return _solve_bucket(s[i], h1[i], h2[i], alpha1[i], alpha2[i], a[i], free, m_count, True)
 
-    parts, count = _grouped(s, tol, compute, 8)
+    parts, count = _grouped(s, direct_tol(r12, a, tol), compute, 8)
     energy, error, tilt1, tilt2, offset1, offset2, at_infinity, balance = (np.array(p) for p in parts)
     count = np.array(count).reshape(-1)
-    if free:
-        energy, error = energy.reshape(-1), error.reshape(-1)
-        _use_far_field(energy, error, count, r12, a, h1, h2, alpha1, alpha2)
+    if free:  # the energy where the far-field series serves it, as in ``interaction``
+        energy, error = energy.reshape(-1), np.real(error).reshape(-1)
+        far = np.setdiff1d(
+            np.arange(r12.size), _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2)
+        )
+        count[far] = 0
     return PairSolution(
         energy=energy.reshape(shape),
         error=error.reshape(shape),

@@ -9,7 +9,19 @@ import pytest
 
 from capsym import bipolar, pair
 
-GAPS = [1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1e3]  # (r12 - 2a) / a
+GAPS = [
+    1e-3,
+    1e-2,
+    0.1,
+    1.0,
+    2.0,
+    3.0,
+    4.0,
+    6.0,
+    10.0,
+    100.0,
+    1e3,
+]  # (r12 - 2a) / a; 2-6: the switch to the far series
 ORIENTATIONS = [(0.0, 0.0), (0.3, 0.5), (np.pi / 4, 0.0), (1.0, -0.7), (np.pi / 2, np.pi / 2)]
 
 
