@@ -273,15 +273,17 @@ FAR_FIELD = 0.05
 FAR_TRY = 0.3
 
 
-def direct_tol(r12, a, tol):
+def direct_tol(e, tol):
     """The tolerance of the direct sums that makes ``tol`` relative to the interaction.
 
-    ``modes`` bounds each sum's tail relative to the particles' own energy scale,
-    pi (|h1| + |h2|)^2; the interaction of free particles is at least about 9 (a/r12)^8 of
-    that scale (its self part, 18 pi (h1^2 + h2^2) (a/r12)^8, dominates far away), so the
-    tail is bounded by that fraction of ``tol``.  It costs a few modes: M grows as ln(1/tol).
+    ``e`` is a / r12.  ``modes`` bounds each sum's tail relative to the particles' own
+    energy scale, pi (|h1| + |h2|)^2; the interaction of free particles is at least about
+    9 (a/r12)^8 of that scale (its self part, 18 pi (h1^2 + h2^2) (a/r12)^8, dominates far
+    away), so the tail is bounded by that fraction of ``tol``.  It costs a few modes: M
+    grows as ln(1/tol).
     """
-    e = np.real(a / r12)
+    if isinstance(e, float):
+        return tol * min(1.0, 9 * e**8)
     return tol * np.minimum(1.0, 9 * e**8)
 
 
@@ -381,9 +383,8 @@ def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
             energy_, error_ = _solve_bucket(s[i], h1_, h2_, alpha1_, alpha2_, a_, free, m_count, False)
             return energy_, np.real(error_)
 
-        (energy[rest], error[rest]), count[rest] = _grouped(
-            s, direct_tol(r12[rest], a[rest], tol), compute, 2
-        )
+        ratio = np.real(a[rest] / r12[rest])
+        (energy[rest], error[rest]), count[rest] = _grouped(s, direct_tol(ratio, tol), compute, 2)
     return energy.reshape(shape), error.reshape(shape), count.reshape(shape)
 
 
@@ -406,25 +407,22 @@ def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
         if isinstance(r12, float)
         else complex(strip_half_width(np.complex128(r12), a))
     )
-    m_count = modes(float(np.real(s)), tol * min(1.0, 9 * e**8))
+    m_count = modes(float(np.real(s)), direct_tol(e, tol))
     energy, error = _solve_bucket(s, h1, h2, alpha1, alpha2, a, free, m_count, False)
     return energy, float(np.real(error)), m_count
 
 
 def _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2):
     """Fill in the points the far-field series serves (in place); the indices of the rest."""
-    if not free:
-        return np.arange(r12.size)
     e = np.real(a / r12)
-    tried = np.flatnonzero(e <= FAR_TRY)
+    tried = np.flatnonzero(e <= FAR_TRY) if free else np.arange(0)
+    served = np.zeros(r12.size, bool)
     if tried.size:
         far, far_error = far_field(r12[tried], a[tried], h1[tried], h2[tried], alpha1[tried], alpha2[tried])
         good = (e[tried] <= FAR_FIELD) | (far_error <= tol * np.abs(far))
         energy[tried[good]], error[tried[good]] = far[good], far_error[good]
-        served = np.zeros(r12.size, bool)
         served[tried[good]] = True
-        return np.flatnonzero(~served)
-    return np.arange(r12.size)
+    return np.flatnonzero(~served)
 
 
 def solve(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float) -> PairSolution:
@@ -435,7 +433,7 @@ def solve(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float) -> PairSolu
     def compute(i, m_count):
         return _solve_bucket(s[i], h1[i], h2[i], alpha1[i], alpha2[i], a[i], free, m_count, True)
 
-    parts, count = _grouped(s, direct_tol(r12, a, tol), compute, 8)
+    parts, count = _grouped(s, direct_tol(np.real(a / r12), tol), compute, 8)
     energy, error, tilt1, tilt2, offset1, offset2, at_infinity, balance = (np.array(p) for p in parts)
     count = np.array(count).reshape(-1)
     if free:  # the energy where the far-field series serves it, as in ``interaction``
