@@ -170,29 +170,27 @@ def _sums(s, m):
 
 #: up to this many modes a single point's sums run in Python floats: a NumPy call on a
 #: short array costs about as much as a mode of the loop
-_LOOP_MODES = 48
+_LOOP_MODES = 64
 
 
 def _sums_loop(s, m_count: int):
     """``_sums`` for one point (s a float or complex) and modes 1..m_count, in Python."""
     exp, expm1 = (math.exp, math.expm1) if isinstance(s, float) else (cmath.exp, lambda z: cmath.exp(z) - 1)
     q = exp(-s)
-    front = -expm1(-2 * s) / q
-    sums = [0.0] * 6
+    inverse = 1 / q
+    front = -expm1(-2 * s) * inverse
+    s0 = s1 = s2 = s3 = s4 = s5 = 0.0  # locals, not a list: the loop is the cost
     for m in range(1, m_count + 1):
         e = exp(-m * s)
         c = front * e
-        b = c * ((m - 1) / q - (m + 1) * q)
+        b = c * ((m - 1) * inverse - (m + 1) * q)
         e2 = e * e
         cross = 2 * m * e2 / (1 - e2 * e2)
         same = cross * e2
         bb, bc, cc = b * b, b * c, c * c
-        sums[0] += bb * same
-        sums[1] += bb * cross
-        sums[2] += bc * same
-        sums[3] += bc * cross
-        sums[4] += cc * same
-        sums[5] += cc * cross
+        s0, s1, s2 = s0 + bb * same, s1 + bb * cross, s2 + bc * same
+        s3, s4, s5 = s3 + bc * cross, s4 + cc * same, s5 + cc * cross
+    sums = [s0, s1, s2, s3, s4, s5]
     last = (abs(b * b) + abs(b * c)) * cross
     absolute = [abs(x) for x in sums]
     size = sum(absolute) + 2 * (math.sqrt(absolute[0] * absolute[4]) + math.sqrt(absolute[1] * absolute[5]))
