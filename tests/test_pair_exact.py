@@ -217,3 +217,19 @@ def test_offsets_and_tilts_converge_with_the_energy():
     fine = pair.solve(r12, a=1.0, h1=1.0, h2=0.4, alpha1=0.3, alpha2=-0.2, tol=1e-15)
     for name in ("offset1", "offset2", "tilt1", "tilt2"):
         np.testing.assert_allclose(getattr(coarse, name), getattr(fine, name), rtol=1e-9, err_msg=name)
+
+
+@pytest.mark.parametrize("s", [0.03, 0.4, 1.5, 3.0 + 1e-20j])
+def test_the_scalar_loop_sums_as_the_array_path(s):
+    """A single point sums its modes in Python (bipolar._sums_loop); arrays use bipolar._sums."""
+    for m_count in (1, 7, 64):
+        loop, loop_last, loop_size = bipolar._sums_loop(s, m_count)
+        array, array_last, array_size = bipolar._sums(s, np.arange(1.0, m_count + 1))
+        np.testing.assert_allclose(loop, array, rtol=1e-13, atol=1e-15 * abs(array_size))
+        assert math.isclose(abs(loop_last), abs(array_last), rel_tol=1e-12)
+        assert math.isclose(loop_size, float(np.real(array_size)), rel_tol=1e-12)
+    if isinstance(s, complex):  # the complex step survives the loop
+        loop, *_ = bipolar._sums_loop(s, 16)
+        array, *_ = bipolar._sums(s, np.arange(1.0, 17))
+        np.testing.assert_allclose(np.imag(loop), np.imag(array), rtol=1e-12)
+        assert all(x.imag != 0 for x in loop)

@@ -335,14 +335,6 @@ _VOLUME = Symbol(
 )
 
 
-def _hole_and_volume(jump: sp.Expr, w: sp.Expr) -> sp.Expr:
-    """Over the hole: the host's excess area removed, and the liquid gained up to the particle."""
-    host = H0 * R**2 / 2
-    return sp.Integral(
-        (-GAMMA * _dot(host, host) / 2 + jump * (w - host)) * R, (PHI, 0, 2 * sp.pi), (R, 0, A)
-    )
-
-
 @_curved("curved.mean_curvature_energy", title="Mean-curvature energy at fixed pressure")
 def mean_curvature_energy(d: Derivation):
     dp = sp.Symbol(r"\Delta p")  # p_vapour - p_liquid
@@ -378,10 +370,12 @@ def mean_curvature_energy(d: Derivation):
         (PHI, 0, 2 * sp.pi),
         (R, A, R_out),
     )
+    hole = GAMMA * d.use("curved.hole_term").rhs.subs(dc0, 0)  # the host's excess area it removes
+    liquid = sp.Integral(jump * (w - host) * R, (PHI, 0, 2 * sp.pi), (R, 0, A))  # gained up to the particle
     value = GAMMA * sp.pi * A**4 * H0**2 / 4 - 2 * GAMMA * H0 * V_d
     soft = GAMMA * sp.pi * (w - H0 * A**2 / 2) ** 2 / sp.log(R_out / A)
     total = d.step(
-        outside + _hole_and_volume(jump, w) - jump * V_d,
+        outside + hole + liquid - jump * V_d,
         value + soft,
         rule="change of the grand potential: the interface outside the particle, the hole, and the liquid "
         "volume (gained up to the particle's contact line, less the particle's share V_d)",
@@ -404,20 +398,13 @@ def mean_curvature_energy(d: Derivation):
         "curved.vertical_shift, at every R",
         solution=d.use("curved.vertical_shift").rhs,
     )
-    hole, volume = (
-        d.step(
-            sp.Integral(-GAMMA * _dot(host, host) / 2 * R, (PHI, 0, 2 * sp.pi), (R, 0, A)),
-            -GAMMA * sp.pi * A**4 * H0**2 / 4,
-            rule="term by term against energy-221, first the hole's excess area: as printed (eq. host-11)",
-            by=Check.INTEGRAL,
-        ),
-        d.step(
-            sp.Integral(jump * (A**2 * H0 / 2 - host) * R, (PHI, 0, 2 * sp.pi), (R, 0, A)),
-            GAMMA * sp.pi * A**4 * H0**2 / 2,
-            rule="the pressure work of the shifted particle: the liquid it gains raises the grand potential; "
-            "printed with the opposite sign",
-            by=Check.INTEGRAL,
-        ),
+    volume = d.step(
+        liquid.subs(w, A**2 * H0 / 2),
+        -d.use("curved.pressure_work").rhs,
+        rule="term by term against energy-221: the hole's excess area is as printed (curved.hole_term), but the "
+        "pressure work of the shifted particle has the opposite sign to the printed one: the liquid it gains "
+        "raises the grand potential",
+        by=Check.INTEGRAL,
     )
     d.step(
         hole + volume - jump * V_d + soft.subs(w, A**2 * H0 / 2),
@@ -505,14 +492,13 @@ def fixed_volume_energy(d: Derivation):
     )
     value = d.use("curved.mean_curvature_energy").rhs
     dirichlet = sp.Symbol("D")
-    hole = sp.Integral(-GAMMA * _dot(host, host) / 2 * R, (PHI, 0, 2 * sp.pi), (R, 0, A))
+    hole = GAMMA * d.use("curved.hole_term").rhs.subs(dc0, 0)
     d.step(
         GAMMA * coupling.subs(volume.subs(c, c_value), displaced) + hole + dirichlet,
         value + dirichlet,
         rule="the area change: the coupling on the constraint, the hole, and the disturbance's own Dirichlet "
         "energy D >= 0; so the fixed-volume energy is the fixed-pressure one plus D, exactly, for every R "
         "and omega",
-        by=Check.INTEGRAL,
     )
     quadratic = d.step(
         sp.Integral(GAMMA * _dot(eta, eta) / 2 * R, (PHI, 0, 2 * sp.pi), (R, A, outer)),

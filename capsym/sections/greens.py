@@ -15,18 +15,16 @@ import sympy as sp
 from capsym.codegen import Numeric
 from capsym.engine import Check, Derivation, Symbol, Verdict, derivation
 from capsym.sections import PAPER
-from capsym.sections._common import laplacian_polar
+from capsym.sections._common import described, laplacian_polar
+from capsym.sections.micropost import L, Rm, Rring
 
 _green = partial(
     derivation, section=PAPER["micropost"], subsection="Shape of the interface in the presence of a particle"
 )
 
-L = sp.Symbol("L", positive=True)
 Lp = sp.Symbol("L'", positive=True)
 theta = sp.Symbol("theta", real=True)
 thetap = sp.Symbol("theta'", real=True)
-Rm = sp.Symbol("R_m", positive=True)
-Rring = sp.Symbol("R_ring", positive=True)
 Lless = sp.Symbol("L_<", positive=True)
 Lgreater = sp.Symbol("L_>", positive=True)
 n = sp.Symbol("n", integer=True, positive=True)
@@ -56,7 +54,7 @@ _SYMBOLS = (
 
 
 def _described(expr: sp.Basic) -> tuple[Symbol, ...]:
-    return tuple(s for s in _SYMBOLS if s.symbol in expr.free_symbols)
+    return described(*_SYMBOLS, among=expr)
 
 
 _D = sp.log(Rring / Rm)

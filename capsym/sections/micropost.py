@@ -18,7 +18,7 @@ from capsym.engine import Check, Derivation, Symbol, Verdict, derivation
 from capsym.sections import PAPER
 from capsym.sections._common import GAMMA, A, axisymmetric_curvatures, described
 from capsym.sections.curvature_energy import _GRADIENT
-from capsym.sections.curved import alpha, dc0, h_qp
+from capsym.sections.curved import _PARTICLE, alpha, dc0, h_qp
 
 _shape = partial(derivation, section=PAPER["micropost"], subsection="Interface shape")
 _molding = partial(derivation, section=PAPER["micropost"], subsection="Molding of the fluid interface")
@@ -69,10 +69,6 @@ _MOTION = (
     Symbol(mu, "viscosity the drag coefficient refers to", "Pa s"),
     Symbol(C_d, "drag coefficient: F_drag = mu a C_d U", "1"),
     Symbol(B, "power-law constant 2 pi gamma a h_p R_m tan(psi) / (C_d mu)", "m^4/s"),
-)
-_PARTICLE = (
-    Symbol(h_qp, "quadrupole amplitude of the pinned contact line", "m"),
-    Symbol(alpha, "orientation of the quadrupole from the principal axis of c_1", "rad"),
 )
 _LINEAR = ("|grad h| << 1 (linearised Young-Laplace)", "axisymmetric host")
 _INNER = "R_m, L << l_c at fixed R_ring / l_c (the post and the particle well inside a capillary length)"
