@@ -372,7 +372,7 @@ def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
     shape, (r12, a, h1, h2, alpha1, alpha2) = _broadcast(r12, a, h1, h2, alpha1, alpha2)
     energy = np.zeros(r12.shape, np.result_type(r12, a, h1, h2, alpha1, alpha2, float))
     error, count = np.zeros(r12.shape), np.zeros(r12.shape, int)
-    rest = _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2)
+    rest = np.flatnonzero(~_far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2))
     if rest.size:
         s, args = strip_half_width(r12[rest], a[rest]), [x[rest] for x in (h1, h2, alpha1, alpha2, a)]
 
@@ -411,7 +411,7 @@ def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
 
 
 def _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2):
-    """Fill in the points the far-field series serves (in place); the indices of the rest."""
+    """Fill in the points the far-field series serves (in place); which points those are."""
     e = np.real(a / r12)
     tried = np.flatnonzero(e <= FAR_TRY) if free else np.arange(0)
     served = np.zeros(r12.size, bool)
@@ -420,7 +420,7 @@ def _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2):
         good = (e[tried] <= FAR_FIELD) | (far_error <= tol * np.abs(far))
         energy[tried[good]], error[tried[good]] = far[good], far_error[good]
         served[tried[good]] = True
-    return np.flatnonzero(~served)
+    return served
 
 
 def solve(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float) -> PairSolution:
@@ -436,10 +436,7 @@ def solve(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float) -> PairSolu
     count = np.array(count).reshape(-1)
     if free:  # the energy where the far-field series serves it, as in ``interaction``
         energy, error = energy.reshape(-1), np.real(error).reshape(-1)
-        far = np.setdiff1d(
-            np.arange(r12.size), _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2)
-        )
-        count[far] = 0
+        count[_far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2)] = 0
     return PairSolution(
         energy=energy.reshape(shape),
         error=error.reshape(shape),
