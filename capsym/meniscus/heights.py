@@ -1,0 +1,156 @@
+"""Contact-line data: the pinned height on a footprint, as a function on its curve.
+
+A ``Height`` is evaluated on a shape at parameters theta (see ``capsym.meniscus.shapes``)
+and returns the pinned height there (length).  The helpers build the data people use:
+
+- ``quadrupole(h, alpha)``: h cos 2(phi - alpha), phi the polar angle of the contact-line
+  point about the shape's centre, from the x axis;
+- ``elliptic_quadrupole(H)``: H cos 2 eta on an ``Ellipse``, eta its elliptic angle in its
+  own frame (tips at eta = 0, pi), so H > 0 raises the tips; it turns with the ellipse;
+- ``undulation(n, amplitude, phase)``: amplitude cos n(phi - phase);
+- a number: a flat contact line at that height; a vectorised callable of theta; or the sum
+  of any of these (``+``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from capsym.meniscus.shapes import Ellipse, Shape
+
+__all__ = ["Height", "as_height", "elliptic_quadrupole", "quadrupole", "undulation"]
+
+
+def _number(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise TypeError(f"{name} must be a real number; got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite; got {value}")
+    return value
+
+
+class Height:
+    """Pinned contact-line height, evaluated on a shape at its parameters theta."""
+
+    def on(self, shape: Shape, theta: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    #: highest Fourier mode in the polar angle, or None if unknown (sets starting nodes)
+    bandwidth: int | None = None
+
+    def __add__(self, other):
+        return _Sum((self, as_height(other)))
+
+    __radd__ = __add__
+
+    def rotated(self, angle: float) -> Height:
+        """The same data on a particle turned by ``angle`` (counter-clockwise)."""
+        return self
+
+
+@dataclass(frozen=True)
+class _Sum(Height):
+    parts: tuple
+
+    def on(self, shape, theta):
+        return sum(p.on(shape, theta) for p in self.parts)
+
+    @property
+    def bandwidth(self):
+        b = [p.bandwidth for p in self.parts]
+        return None if None in b else max(b)
+
+    def rotated(self, angle):
+        return _Sum(tuple(p.rotated(angle) for p in self.parts))
+
+
+@dataclass(frozen=True)
+class Constant(Height):
+    value: float
+    bandwidth: int = 0
+
+    def on(self, shape, theta):
+        return np.full(np.shape(theta), self.value)
+
+
+@dataclass(frozen=True)
+class Undulation(Height):
+    """amplitude cos n (phi - phase), phi the polar angle about the shape's centre."""
+
+    n: int
+    amplitude: float
+    phase: float = 0.0
+
+    @property
+    def bandwidth(self):
+        return self.n
+
+    def on(self, shape, theta):
+        return self.amplitude * np.cos(self.n * (shape.polar_angle(theta) - self.phase))
+
+    def rotated(self, angle):
+        return Undulation(self.n, self.amplitude, self.phase + angle)
+
+
+@dataclass(frozen=True)
+class EllipticQuadrupole(Height):
+    """H cos 2 eta on an Ellipse, eta its elliptic angle (the shape's own parameter)."""
+
+    H: float
+    bandwidth: int = 2
+
+    def on(self, shape, theta):
+        if not isinstance(shape, Ellipse):
+            raise ValueError(f"elliptic_quadrupole needs an Ellipse footprint; got {type(shape).__name__}")
+        return self.H * np.cos(2 * np.asarray(theta))
+
+
+@dataclass(frozen=True)
+class Function(Height):
+    """A vectorised callable of the shape's parameter theta."""
+
+    function: Callable
+
+    def on(self, shape, theta):
+        try:
+            out = np.asarray(self.function(theta), dtype=float)
+        except (TypeError, ValueError) as err:
+            raise TypeError(f"the height callable must return real numbers: {err}") from err
+        if out.shape != np.shape(theta):
+            raise ValueError(
+                f"the height callable must return an array of theta's shape {np.shape(theta)}; got {out.shape}"
+            )
+        if not np.all(np.isfinite(out)):
+            raise ValueError("the height callable returned a non-finite value")
+        return out
+
+
+def quadrupole(h, alpha=0.0) -> Height:
+    """The polar quadrupole h cos 2(phi - alpha) (h in length, alpha in radians)."""
+    return Undulation(2, _number("h", h), _number("alpha", alpha))
+
+
+def undulation(n, amplitude, phase=0.0) -> Height:
+    """``n`` waves round the contact line: amplitude cos n (phi - phase)."""
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 0:
+        raise ValueError(f"n must be a non-negative integer number of waves; got {n!r}")
+    return Undulation(int(n), _number("amplitude", amplitude), _number("phase", phase))
+
+
+def elliptic_quadrupole(H) -> Height:
+    """H cos 2 eta on an ellipse (eta its elliptic angle): H > 0 raises the tips."""
+    return EllipticQuadrupole(_number("H", H))
+
+
+def as_height(value) -> Height:
+    """A Height from a Height, a number or a vectorised callable of theta."""
+    if isinstance(value, Height):
+        return value
+    if callable(value):
+        return Function(value)
+    return Constant(_number("height", value))

@@ -1,0 +1,615 @@
+"""The small-slope meniscus around any footprints: a second-kind boundary-integral solver.
+
+The interface height is h = h_host + eta, eta harmonic outside the particles' footprints
+(and any posts, inside any container).  Each particle's field alone on an unbounded planar
+interface, u_k, is solved first (``isolated``); the rest, w = eta - sum_k u_k, solves a
+second system whose data on each curve are small where the particles are far apart (the
+neighbours' fields and the host there), so the interaction energy and the forces are
+computed from small quantities only and keep their relative accuracy in the far field.
+
+Representation: a double layer of density tau on every curve (``capsym.meniscus.kernels``),
+plus, on each curve pinned in heave, a logarithm log|z - z_k| (its net vertical force is
+2 pi gamma times its coefficient) and, on an unbounded interface with a pinned curve, the
+height at infinity.  A free particle's unknown heave fills the double layer's null space on
+its curve instead of the logarithm (no net vertical force), and its unknown tilt is fixed
+by the zero torque about both horizontal axes, which (with the projected-area cost of the
+tilted contact line, as in ``capsym.pair``) is exactly the vanishing of the density's dipole
+moment, int tau n ds = 0 (result ``meniscus.free_tilt``).  Normal derivatives on a curve
+come from the interior Dirichlet-to-Neumann map of the double layer's interior limit, so no
+hypersingular or near-singular integral is ever formed.
+
+Energy (gamma = 1 below; result ``meniscus.interaction_energy``):
+
+    E = (1/2) int |grad eta|^2 + int grad h_host . grad eta - (1/2) sum_k int_{hole k} |grad h_host|^2
+        + sum_k (1/2) A_k |tilt_k|^2,
+
+the second term with the far interface pinned to the host (the boundary term there
+vanishes), minus each particle's energy alone.  Forces and torques in the plane: the
+Maxwell stress of the area functional on each contact line,
+F_k = -gamma int [(dh/dn) grad h - (1/2) |grad h|^2 n] ds (n into the liquid), which is
+-dE/dx_k for rigidly moving footprints that carry their data (result
+``meniscus.stress_force``); ``Solution.forces_from_energy`` gives the same by differences of
+the energy, as an independent check.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from capsym.meniscus import kernels
+from capsym.meniscus.geometry import approaches, inside
+from capsym.meniscus.heights import Height, as_height
+from capsym.meniscus.hosts import Host, Planar
+from capsym.meniscus.nodes import Bump, CurveNodes, place
+from capsym.meniscus.shapes import Circle, Shape
+
+__all__ = ["Particle", "Solution", "solve"]
+
+_EPS = np.finfo(float).eps
+#: total nodes the dense solver accepts (its matrix is nodes^2 doubles)
+MAX_NODES = 8000
+
+
+@dataclass(frozen=True)
+class Particle:
+    """A footprint with a pinned contact line.
+
+    ``height`` is the contact-line height relative to the particle's own plane (a Height,
+    a number, or a vectorised callable of the shape's parameter theta).  ``free``: True (heave
+    and tilt free: no net vertical force, no torque about the horizontal axes), "heave"
+    (heave free, tilt held at zero), or False (pinned: contact line held as given).
+    """
+
+    shape: Shape
+    height: object = 0.0
+    free: object = True
+
+    def __post_init__(self):
+        if not isinstance(self.shape, Shape):
+            raise TypeError(f"shape must be a Circle, Ellipse, Polygon or Curve; got {self.shape!r}")
+        object.__setattr__(self, "height", as_height(self.height))
+        if self.free not in (True, False, "heave"):
+            raise ValueError(f'free must be True, False or "heave"; got {self.free!r}')
+
+    @property
+    def heave_free(self) -> bool:
+        return self.free is True or self.free == "heave"
+
+    @property
+    def tilt_free(self) -> bool:
+        return self.free is True
+
+    def moved(self, shift=(0.0, 0.0), rotation=0.0, about=(0.0, 0.0)) -> Particle:
+        """The particle translated and turned; its contact-line data turn with it."""
+        return Particle(self.shape.moved(shift, rotation, about), self.height.rotated(rotation), self.free)
+
+
+@dataclass
+class _Curve:
+    shape: Shape
+    kind: str  # "particle", "wall" (a post: eta = 0) or "container" (eta = 0, domain inside)
+    particle: Particle | None = None
+    index: int = -1
+    nodes: CurveNodes | None = None
+
+    @property
+    def heave_free(self):
+        return self.kind == "particle" and self.particle.heave_free
+
+    @property
+    def tilt_free(self):
+        return self.kind == "particle" and self.particle.tilt_free
+
+    @property
+    def centre(self) -> complex:
+        return complex(*self.shape.centre)
+
+
+@dataclass(frozen=True)
+class Solution:
+    """The solved meniscus.  Energies in gamma L^2, forces in gamma L, torques in gamma L^2.
+
+    Attributes
+    ----------
+    energy : float
+        Interaction energy: the total minus each particle alone on an unbounded planar
+        interface and minus the undisturbed host (far interface pinned to the host).
+    total_energy : float
+        energy + sum(self_energies).
+    self_energies : ndarray (N,)
+        Each particle's energy alone on an unbounded planar interface.
+    forces : ndarray (N, 2)
+        In-plane capillary force on each particle, from the contact-line stress.
+    torques : ndarray (N,)
+        Torque about the vertical through each particle's centre (counter-clockwise > 0).
+    heave, tilt : ndarray (N,), (N, 2)
+        Each contact line's rigid motion: it sits at data + heave + tilt . (x - centre).
+    error : float
+        A-posteriori estimate of the energy's error: its change from a solve with 2/3 of
+        the nodes, plus rounding; the solve converges spectrally, so this bounds the error
+        of the returned (finer) solution.
+    force_error : float
+        The same for the forces and torques (largest change of any component).
+    nodes : ndarray (N_curves,)
+        Nodes per curve (particles, then posts, then the container).
+    """
+
+    energy: float
+    total_energy: float
+    self_energies: np.ndarray
+    forces: np.ndarray
+    torques: np.ndarray
+    heave: np.ndarray
+    tilt: np.ndarray
+    error: float
+    force_error: float
+    nodes: np.ndarray
+    gamma: float
+    _state: dict = field(repr=False)
+
+    def height(self, x, y):
+        """The interface height at points (x, y) of the interface (vectorised).
+
+        Accurate to the solve's tolerance at distances from every contact line larger than a
+        few node spacings; closer, the subtracted Cauchy integrals keep it to about the
+        density's change over one spacing.  Points inside a footprint or post, or outside
+        the container, raise ValueError.
+        """
+        z = _points(x, y, self._state)
+        return self._state["host"].value(z) + _field(self._state, z)[0]
+
+    def slope(self, x, y):
+        """grad h at points of the interface: an array (..., 2) of (dh/dx, dh/dy)."""
+        z = _points(x, y, self._state)
+        g = np.conj(_field(self._state, z)[1]) + self._state["host"].gradient(z)
+        return np.stack([g.real, g.imag], axis=-1)
+
+    def excess_area_density(self, x, y):
+        """(1/2) |grad h|^2: the interface's excess area per unit projected area (small slopes)."""
+        s = self.slope(x, y)
+        return 0.5 * (s[..., 0] ** 2 + s[..., 1] ** 2)
+
+    def contact_line(self, k: int):
+        """(points z, normal derivative dh/dn, arclength weights) on particle k's contact line."""
+        c = self._state["lines"][k]
+        return c["z"], c["dn"], c["ds"]
+
+    def forces_from_energy(self, step: float | None = None):
+        """(forces, torques) as -dE/dx, -dE/dy, -dE/dphi by centred differences, Richardson-extrapolated.
+
+        Every particle is moved in turn (its data moving with it), so this costs 12 N
+        solves.  ``step`` (default 1e-3 of the smallest particle size, and 1e-3 rad) sets
+        the differences; the truncation error is O(step^4).
+        """
+        return _energy_derivatives(self._state, step)
+
+
+def _points(x, y, state):
+    try:
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"x and y must be real arrays of one shape: {err}") from err
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise ValueError("x and y must be finite")
+    z = x + 1j * y
+    for c in state["curves"]:
+        inner = inside(c.shape, z)
+        bad = ~inner if c.kind == "container" else inner
+        if np.any(bad):
+            p = z.reshape(-1)[np.flatnonzero(bad.reshape(-1))[0]]
+            where = "outside the container" if c.kind == "container" else f"inside {c.kind} {c.index}"
+            raise ValueError(f"({p.real:g}, {p.imag:g}) is not on the interface ({where})")
+    return z
+
+
+def _field(state, z):
+    """(eta, F') at points z: the double layers (subtracted near their curves) and logarithms."""
+    eta = np.full(z.shape, state["at_infinity"], dtype=float)
+    deriv = np.zeros(z.shape, complex)
+    for c, sigma in zip(state["curves"], state["densities"], strict=True):
+        nd = c.nodes
+        w = nd.zt * nd.dt / (2j * np.pi)
+        d = nd.z[None, :] - z.reshape(-1)[:, None]
+        near = np.argmin(np.abs(d), axis=1)
+        s0 = sigma[near]
+        part = ((sigma[None, :] - s0[:, None]) * w[None, :] / d).sum(axis=1)
+        eta += np.real(part + (s0 if c.kind == "container" else 0.0)).reshape(z.shape)
+        m = nd.derivative(sigma) / nd.zt
+        m0 = m[near]
+        dpart = ((m[None, :] - m0[:, None]) * w[None, :] / d).sum(axis=1)
+        deriv += (dpart + (m0 if c.kind == "container" else 0.0)).reshape(z.shape)
+    for centre, coef in state["logs"]:
+        eta += coef * np.log(np.abs(z - centre))
+        deriv += coef / (z - centre)
+    return eta, deriv
+
+
+# -- set-up ---------------------------------------------------------------------------------
+
+
+def _validate(particles, host, container, tol, gamma):
+    if isinstance(particles, Particle):
+        particles = [particles]
+    try:
+        particles = list(particles)
+    except TypeError as err:
+        raise TypeError(f"particles must be a list of Particle; got {particles!r}") from err
+    if not particles:
+        raise ValueError("particles must hold at least one Particle (N = 0 has no meniscus to solve)")
+    for k, p in enumerate(particles):
+        if not isinstance(p, Particle):
+            raise TypeError(f"particles[{k}] must be a Particle; got {p!r}")
+    host = Planar() if host is None else host
+    if not isinstance(host, Host):
+        raise TypeError(f"host must be a capsym.meniscus host (Planar, Tilt, Saddle, Harmonic, Micropost); got {host!r}")
+    if container is not None and not isinstance(container, Shape):
+        raise TypeError(f"container must be a shape enclosing every particle; got {container!r}")
+    if isinstance(tol, bool) or not isinstance(tol, int | float) or not 1e-14 <= tol < 1:
+        raise ValueError(f"tol must be a number in [1e-14, 1); got {tol!r}")
+    if isinstance(gamma, bool) or not isinstance(gamma, int | float) or not (math.isfinite(gamma) and gamma > 0):
+        raise ValueError(f"gamma must be a finite number > 0; got {gamma!r}")
+    return particles, host, container
+
+
+def _curves(particles, host, container):
+    curves = [_Curve(p.shape, "particle", p, k) for k, p in enumerate(particles)]
+    curves += [_Curve(w, "wall", None, k) for k, w in enumerate(host.walls)]
+    if container is not None:
+        curves.append(_Curve(container, "container", None, 0))
+    names = [f"particle {c.index}" if c.kind == "particle" else f"{c.kind} {c.index}" for c in curves]
+    # overlap: a pair closer than rounding, or one curve's point inside another footprint
+    sizes = [c.shape.size for c in curves]
+    exterior = [c for c in curves if c.kind != "container"]
+    for a in approaches([c.shape for c in exterior], within=1e-9 * max(sizes)):
+        raise ValueError(f"{names[curves.index(exterior[a.i])]} and {names[curves.index(exterior[a.j])]} touch or overlap")
+    for i, ci in enumerate(exterior):
+        for j, cj in enumerate(exterior):
+            if i != j and np.any(inside(cj.shape, ci.shape.z(np.array([0.0])))):
+                raise ValueError(f"{names[curves.index(ci)]} lies inside {names[curves.index(cj)]}")
+    if container is not None:
+        for c in exterior:
+            pts = c.shape.z(2 * np.pi * np.arange(256) / 256)
+            if not np.all(inside(container, pts)):
+                raise ValueError(f"{names[curves.index(c)]} is not inside the container")
+        gaps = approaches([container] + [c.shape for c in exterior], within=1e-9 * max(sizes), enclosing=0)
+        if any(a.i == 0 for a in gaps):
+            raise ValueError("a footprint touches the container")
+    return curves
+
+
+def _plan(curves, tol):
+    """Base nodes and clustering bumps per curve."""
+    beta = (math.log(1 / tol) + 4) / (2 * math.pi)  # node spacing = gap / beta near an approach
+    base, bumps = [], [[] for _ in curves]
+    for c in curves:
+        n = c.shape.base_nodes
+        if c.kind == "particle" and c.particle.height.bandwidth is not None:
+            n = max(n, 4 * c.particle.height.bandwidth + 16)
+        elif c.kind == "particle":
+            n = max(n, 64)
+        base.append(n)
+        for at, width in c.shape.corners():
+            bumps[curves.index(c)].append(Bump(at, width, 2 * beta * 4 * math.pi))
+    spacing = [2 * math.pi * c.shape.size / n for c, n in zip(curves, base, strict=True)]
+    enclosing = next((k for k, c in enumerate(curves) if c.kind == "container"), None)
+    near = approaches([c.shape for c in curves], within=beta * max(spacing), enclosing=enclosing)
+    for a in near:
+        for k, theta, curv in ((a.i, a.theta_i, a.curvature_i), (a.j, a.theta_j, a.curvature_j)):
+            if a.distance * 1.0 >= beta * spacing[k]:
+                continue
+            other = a.curvature_j if k == a.i else a.curvature_i
+            sign_k = -1.0 if curves[k].kind == "container" else 1.0
+            sign_o = -1.0 if curves[a.j if k == a.i else a.i].kind == "container" else 1.0
+            total = max(sign_k * curv + sign_o * other, 1.0 / (10 * max(c.shape.size for c in curves)))
+            ell = math.sqrt(2 * a.distance / total)  # where the gap has doubled
+            speed = abs(complex(curves[k].shape.dz(np.array([theta]))[0]))
+            width = ell / speed
+            nodes = math.pi * ell * beta / a.distance
+            if width < 0.5:
+                bumps[k].append(Bump(theta, width, nodes))
+            else:
+                base[k] = max(base[k], int(2 * math.pi * speed * beta / a.distance))
+    return base, bumps
+
+
+# -- the discrete problems ------------------------------------------------------------------
+
+
+def _isolated(c: _Curve, block: np.ndarray, data: np.ndarray):
+    """Particle c alone: density, heave (or height at infinity) and tilt."""
+    nd = c.nodes
+    n = nd.n
+    rel = nd.z - c.centre
+    cols = [np.full(n, -1.0 if c.heave_free else 1.0)]
+    rows = [np.full(n, 1.0 / n)]
+    if c.tilt_free:
+        cols += [-rel.real, -rel.imag]
+        rows += [nd.normal.real * nd.ds, nd.normal.imag * nd.ds]
+    extra = len(cols)
+    a = np.zeros((n + extra, n + extra))
+    a[:n, :n] = block
+    a[:n, n:] = np.column_stack(cols)
+    a[n:, :n] = np.array(rows)
+    x = np.linalg.solve(a, np.concatenate([data, np.zeros(extra)]))
+    sigma, constant = x[:n], x[n]
+    tilt = x[n + 1 : n + 3] if c.tilt_free else np.zeros(2)
+    return sigma, constant, tilt
+
+
+def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
+    for c, n, b in zip(curves, base, bumps, strict=True):
+        c.nodes = place(c.shape, n, b, scale)
+    sizes = [c.nodes.n for c in curves]
+    total = sum(sizes)
+    if total > MAX_NODES:
+        raise ValueError(
+            f"the solve needs {total} nodes, above the dense solver's budget of {MAX_NODES} "
+            "(loosen tol, or space the particles further apart)"
+        )
+    start = np.concatenate([[0], np.cumsum(sizes)])
+    z = np.concatenate([c.nodes.z for c in curves])
+    blocks = []
+    matrix = np.empty((total, total))
+    for k, c in enumerate(curves):
+        rows = slice(start[k], start[k + 1])
+        for j, s in enumerate(curves):
+            if j != k:
+                matrix[rows, start[j] : start[j + 1]] = kernels.double_layer_matrix(c.nodes.z, s.nodes)
+        block = kernels.self_block(c.nodes)
+        blocks.append(block)
+        matrix[rows, rows] = block + (np.eye(c.nodes.n) if c.kind == "container" else 0.0)
+
+    # each particle alone
+    iso = {}
+    for k, c in enumerate(curves):
+        if c.kind != "particle":
+            continue
+        data = c.particle.height.on(c.shape, c.nodes.theta)
+        sigma, constant, tilt = _isolated(c, blocks[k], data)
+        rel = c.nodes.z - c.centre
+        f = data + (constant + tilt[0] * rel.real + tilt[1] * rel.imag if c.heave_free else 0.0)
+        if not c.tilt_free:
+            f = data + (constant if c.heave_free else 0.0)
+        iso[k] = {"sigma": sigma, "f": f, "tilt": tilt, "heave": constant if c.heave_free else 0.0,
+                  "infinity": 0.0 if c.heave_free else constant, "data": data}
+
+    # the correction w: right-hand side from the neighbours' isolated fields and the host
+    rhs = np.zeros(total)
+    for k, c in enumerate(curves):
+        rows = slice(start[k], start[k + 1])
+        if c.kind == "particle":
+            rhs[rows] -= host.value(c.nodes.z)
+        for j in iso:
+            if j != k:
+                rhs[rows] -= matrix[rows, start[j] : start[j + 1]] @ iso[j]["sigma"] + iso[j]["infinity"]
+
+    cols, rows_extra, labels = [], [], []
+    pinned = []
+    for k, c in enumerate(curves):
+        if c.kind == "container":
+            continue
+        own = np.zeros(total)
+        own[start[k] : start[k + 1]] = 1.0
+        if c.heave_free:
+            cols.append(-own)
+            labels.append(("heave", k))
+        else:
+            cols.append(np.log(np.abs(z - c.centre)))
+            labels.append(("log", k))
+            pinned.append(len(cols) - 1)
+        rows_extra.append(own / c.nodes.n)
+        if c.tilt_free:
+            rel = c.nodes.z - c.centre
+            for part in (np.real, np.imag):
+                col = np.zeros(total)
+                col[start[k] : start[k + 1]] = -part(rel)
+                cols.append(col)
+                labels.append(("tilt", k))
+                row = np.zeros(total)
+                row[start[k] : start[k + 1]] = part(c.nodes.normal) * c.nodes.ds
+                rows_extra.append(row)
+    unbounded = container is None
+    if unbounded and pinned:
+        cols.append(np.ones(total))
+        labels.append(("infinity", -1))
+        rows_extra.append(None)  # the total flux: sum of the log coefficients
+    m = len(cols)
+    a = np.zeros((total + m, total + m))
+    a[:total, :total] = matrix
+    a[:total, total:] = np.column_stack(cols) if cols else np.zeros((total, 0))
+    for r, row in enumerate(rows_extra):
+        if row is None:
+            a[total + r, total + np.array(pinned)] = 1.0
+        else:
+            a[total + r, :total] = row
+    x = np.linalg.solve(a, np.concatenate([rhs, np.zeros(m)]))
+    tau, extra = x[:total], x[total:]
+
+    logs = [(curves[k].centre, extra[i]) for i, (kind, k) in enumerate(labels) if kind == "log"]
+    heave = {k: extra[i] for i, (kind, k) in enumerate(labels) if kind == "heave"}
+    tilt = {}
+    for i, (kind, k) in enumerate(labels):
+        if kind == "tilt":
+            tilt.setdefault(k, []).append(extra[i])
+    w_inf = next((extra[i] for i, (kind, _) in enumerate(labels) if kind == "infinity"), 0.0)
+    return _finish(curves, host, iso, blocks, start, tau, logs, heave, tilt, w_inf, gamma)
+
+
+def _finish(curves, host, iso, blocks, start, tau, logs, dheave, dtilt, w_inf, gamma):
+    lines, self_energies, e_int, forces, torques = [], [], 0.0, [], []
+    heaves, tilts, rounding = [], [], 0.0
+    for k, c in enumerate(curves):
+        if c.kind != "particle":
+            continue
+        nd = c.nodes
+        t_k = tau[start[k] : start[k + 1]]
+        rel = nd.z - c.centre
+        dc = dheave.get(k, 0.0)
+        dt = np.array(dtilt.get(k, (0.0, 0.0)))
+        delta = dc + dt[0] * rel.real + dt[1] * rel.imag
+        hv, gv = host.value(nd.z), host.gradient(nd.z)
+        dn_host = np.real(np.conj(nd.normal) * gv)
+        log_v = sum((coef * np.log(np.abs(nd.z - cz)) for cz, coef in logs), np.zeros(nd.n))
+        log_dn = sum((coef * np.real(np.conj(nd.normal) * (nd.z - cz)) / np.abs(nd.z - cz) ** 2
+                      for cz, coef in logs), np.zeros(nd.n))
+        f, g = iso[k]["f"], delta - hv
+        radius = c.shape.radius if isinstance(c.shape, Circle) and _uniform(nd) else None
+        # the double layers' interior limits (exterior value + density) and their normal derivative
+        inner = np.column_stack([f + iso[k]["sigma"], g - log_v + t_k])
+        du, dv = kernels.interior_dtn(nd, blocks[k], inner, radius).T
+        dv = dv + log_dn
+        ds = nd.ds
+        t_iso = iso[k]["tilt"]
+        area = c.shape.area
+        terms = (-0.5 * (f * dv + g * du + g * dv) - (f + g) * dn_host - 0.5 * hv * dn_host) * ds
+        e_k = terms.sum() + 0.5 * area * (2 * t_iso @ dt + dt @ dt)
+        e_int += e_k
+        rounding += np.abs(terms).sum() + 0.5 * area * (2 * abs(t_iso) @ abs(dt) + dt @ dt)
+        self_energies.append(-0.5 * np.sum(f * du * ds) + 0.5 * area * t_iso @ t_iso)
+        # the stress on the contact line, less that of the particle alone (which sums to zero)
+        a_s, a_n = nd.derivative(f) / nd.speed, du
+        b_s, b_n = np.real(np.conj(nd.tangent) * (dt[0] + 1j * dt[1])), dn_host + dv
+        traction = (a_n * b_s + b_n * a_s + b_n * b_s) * nd.tangent + (
+            a_n * b_n - a_s * b_s + 0.5 * (b_n**2 - b_s**2)
+        ) * nd.normal
+        force = -gamma * np.sum(traction * ds)
+        forces.append([force.real, force.imag])
+        torques.append(-gamma * np.sum(np.imag(np.conj(rel) * traction) * ds))
+        heaves.append(iso[k]["heave"] + dc)
+        tilts.append(t_iso + dt)
+        lines.append({"z": nd.z, "dn": dn_host + du + dv, "ds": ds})
+    densities = [
+        tau[start[k] : start[k + 1]] + (iso[k]["sigma"] if k in iso else 0.0) for k in range(len(curves))
+    ]
+    at_infinity = w_inf + sum(v["infinity"] for v in iso.values())
+    return {
+        "energy": gamma * e_int,
+        "rounding": gamma * rounding * 16 * _EPS,
+        "self_energies": gamma * np.array(self_energies),
+        "forces": np.array(forces),
+        "torques": np.array(torques),
+        "heave": np.array(heaves),
+        "tilt": np.array(tilts),
+        "lines": lines,
+        "densities": densities,
+        "logs": logs,
+        "at_infinity": at_infinity,
+        "nodes": np.array([c.nodes.n for c in curves]),
+    }
+
+
+def _uniform(nd: CurveNodes) -> bool:
+    return bool(np.allclose(np.diff(nd.theta), 2 * np.pi / nd.n, rtol=0, atol=1e-13))
+
+
+def _energy_derivatives(state, step):
+    particles, kw = state["particles"], state["kwargs"]
+    size = min(p.shape.size for p in particles)
+    h_x = 1e-3 * size if step is None else float(step)
+    h_a = 1e-3 if step is None else float(step) / size
+    forces, torques = np.zeros((len(particles), 2)), np.zeros(len(particles))
+
+    def energy(k, shift=(0.0, 0.0), rotation=0.0):
+        moved = list(particles)
+        moved[k] = particles[k].moved(shift, rotation, tuple(particles[k].shape.centre))
+        return solve(moved, **kw).energy
+
+    def derivative(k, kind, h):
+        def at(s):
+            if kind == "x":
+                return energy(k, (s, 0.0))
+            if kind == "y":
+                return energy(k, (0.0, s))
+            return energy(k, rotation=s)
+
+        d1 = (at(h) - at(-h)) / (2 * h)
+        d2 = (at(h / 2) - at(-h / 2)) / h
+        return (4 * d2 - d1) / 3
+
+    for k in range(len(particles)):
+        forces[k] = [-derivative(k, "x", h_x), -derivative(k, "y", h_x)]
+        torques[k] = -derivative(k, "a", h_a)
+    return forces, torques
+
+
+def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma=1.0) -> Solution:
+    """Solve the small-slope meniscus around ``particles`` and return energies, forces and torques.
+
+    Parameters
+    ----------
+    particles : list of Particle
+        Footprints (Circle, Ellipse, Polygon, Curve) with their pinned contact-line data.
+    host : Host, optional
+        The undisturbed interface (``Planar`` by default; ``Tilt``, ``Saddle``, ``Harmonic``,
+        ``Micropost``, whose post is a boundary where the host is pinned).
+    container : Shape, optional
+        A curve enclosing everything, on which the interface is pinned to the host (a dish,
+        or the ring around a micropost).  Without one the interface is unbounded: free
+        particles' fields decay, and pinned ones' tend to a constant (no net vertical force
+        overall).
+    lc : float
+        Capillary length.  Only ``math.inf`` (no gravity) is solved here; a finite value
+        raises ValueError.
+    tol : float
+        Relative tolerance on the interaction energy (floored at the rounding of the
+        particles' own energies).  The solve refines every curve's nodes by 3/2 until two
+        successive energies agree to it.
+    gamma : float
+        Interfacial tension (energy / L^2).
+
+    Returns
+    -------
+    Solution
+
+    Examples
+    --------
+    >>> from capsym.meniscus import Circle, Particle, quadrupole, solve
+    >>> pair = [Particle(Circle((0, 0), 1.0), quadrupole(0.1)), Particle(Circle((3, 0), 1.0), quadrupole(0.1))]
+    >>> sol = solve(pair)
+    >>> from capsym import pair as exact
+    >>> bool(abs(sol.energy - exact.energy(3.0, a=1.0, h1=0.1, h2=0.1)) < 1e-12)
+    True
+    """
+    particles, host, container = _validate(particles, host, container, tol, gamma)
+    if not (isinstance(lc, int | float) and not isinstance(lc, bool)) or lc != math.inf:
+        raise ValueError(f"lc must be math.inf: gravity (a finite capillary length) is not solved yet; got {lc!r}")
+    curves = _curves(particles, host, container)
+    base, bumps = _plan(curves, tol)
+    scale, previous = 1.0, None
+    while True:
+        state = _solve_once(particles, host, container, curves, base, bumps, scale, gamma)
+        if previous is not None:
+            change = abs(state["energy"] - previous["energy"])
+            floor = 64 * _EPS * float(np.sum(np.abs(state["self_energies"])))
+            goal = max(tol * abs(state["energy"]), floor, state["rounding"])
+            if change <= goal:
+                break
+            if 1.5 * sum(state["nodes"]) > MAX_NODES:
+                raise ValueError(
+                    f"tol={tol:g} is not reached within the node budget ({MAX_NODES}): the energy "
+                    f"{state['energy']:.6g} changed by {change:.2g} at {sum(state['nodes'])} nodes"
+                )
+        previous, scale = state, 1.5 * scale
+    force_change = max(
+        float(np.max(np.abs(state["forces"] - previous["forces"]), initial=0.0)),
+        float(np.max(np.abs(state["torques"] - previous["torques"]), initial=0.0)),
+    )
+    state.update(curves=curves, host=host, particles=particles,
+                 kwargs={"host": host, "container": container, "tol": tol, "gamma": gamma})
+    return Solution(
+        energy=float(state["energy"]),
+        total_energy=float(state["energy"] + state["self_energies"].sum()),
+        self_energies=state["self_energies"],
+        forces=state["forces"],
+        torques=state["torques"],
+        heave=state["heave"],
+        tilt=state["tilt"],
+        error=float(change + state["rounding"]),
+        force_error=force_change,
+        nodes=state["nodes"],
+        gamma=float(gamma),
+        _state=state,
+    )
