@@ -470,6 +470,7 @@ TABLES = {
     "asymptotics": asymptotics_table,
     "electrostatics": electrostatics_table,
     "migration": migration_table,
+    "meniscus": lambda points: __import__("capsym.meniscus.benchmark", fromlist=["x"]).meniscus_table(points),
 }
 
 

@@ -44,13 +44,17 @@ from capsym.meniscus.geometry import approaches, inside
 from capsym.meniscus.heights import Height, as_height
 from capsym.meniscus.hosts import Host, Planar
 from capsym.meniscus.nodes import Bump, CurveNodes, place
+from capsym.meniscus.operator import FMM_PRECISION, Operator
 from capsym.meniscus.shapes import Circle, Shape
 
 __all__ = ["Particle", "Solution", "solve"]
 
 _EPS = np.finfo(float).eps
-#: total nodes the dense solver accepts (its matrix is nodes^2 doubles)
-MAX_NODES = 8000
+#: total nodes the solver accepts (memory and time grow with it; beyond
+#: ``operator.DENSE`` the matrix is never assembled)
+MAX_NODES = 200_000
+#: nodes up to which the system is solved directly (LU), beyond by GMRES
+DIRECT = 2500
 
 
 @dataclass(frozen=True)
@@ -260,23 +264,26 @@ def _curves(particles, host, container):
     if container is not None:
         curves.append(_Curve(container, "container", None, 0))
     names = [f"particle {c.index}" if c.kind == "particle" else f"{c.kind} {c.index}" for c in curves]
-    # overlap: a pair closer than rounding, or one curve's point inside another footprint
     sizes = [c.shape.size for c in curves]
-    exterior = [c for c in curves if c.kind != "container"]
-    for a in approaches([c.shape for c in exterior], within=1e-9 * max(sizes)):
-        raise ValueError(f"{names[curves.index(exterior[a.i])]} and {names[curves.index(exterior[a.j])]} touch or overlap")
-    for i, ci in enumerate(exterior):
-        for j, cj in enumerate(exterior):
-            if i != j and np.any(inside(cj.shape, ci.shape.z(np.array([0.0])))):
-                raise ValueError(f"{names[curves.index(ci)]} lies inside {names[curves.index(cj)]}")
+    exterior = [k for k, c in enumerate(curves) if c.kind != "container"]
+    shapes = [curves[k].shape for k in exterior]
+    # crossing or touching curves come within rounding of each other; a footprint wholly
+    # inside another has a point inside it
+    for a in approaches(shapes, within=0.5 * min(sizes)):
+        i, j = exterior[a.i], exterior[a.j]
+        point = np.array([0.0])
+        nested = inside(curves[j].shape, curves[i].shape.z(point))[0] or inside(
+            curves[i].shape, curves[j].shape.z(point)
+        )[0]
+        if nested or a.distance < 1e-9 * max(sizes[i], sizes[j]):
+            raise ValueError(f"{names[i]} and {names[j]} touch or overlap (gap {a.distance:.2g})")
     if container is not None:
-        for c in exterior:
-            pts = c.shape.z(2 * np.pi * np.arange(256) / 256)
-            if not np.all(inside(container, pts)):
-                raise ValueError(f"{names[curves.index(c)]} is not inside the container")
-        gaps = approaches([container] + [c.shape for c in exterior], within=1e-9 * max(sizes), enclosing=0)
-        if any(a.i == 0 for a in gaps):
-            raise ValueError("a footprint touches the container")
+        ring = 2 * np.pi * np.arange(512) / 512
+        for k in exterior:
+            if not np.all(inside(container, curves[k].shape.z(ring))):
+                raise ValueError(f"{names[k]} is not inside the container")
+        for a in approaches([container, *shapes], within=1e-9 * max(sizes), enclosing=0):
+            raise ValueError(f"{names[exterior[a.j - 1]]} touches the container")
     return curves
 
 
@@ -346,21 +353,12 @@ def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
     total = sum(sizes)
     if total > MAX_NODES:
         raise ValueError(
-            f"the solve needs {total} nodes, above the dense solver's budget of {MAX_NODES} "
+            f"the solve needs {total} nodes, above the budget of {MAX_NODES} "
             "(loosen tol, or space the particles further apart)"
         )
     start = np.concatenate([[0], np.cumsum(sizes)])
-    z = np.concatenate([c.nodes.z for c in curves])
-    blocks = []
-    matrix = np.empty((total, total))
-    for k, c in enumerate(curves):
-        rows = slice(start[k], start[k + 1])
-        for j, s in enumerate(curves):
-            if j != k:
-                matrix[rows, start[j] : start[j + 1]] = kernels.double_layer_matrix(c.nodes.z, s.nodes)
-        block = kernels.self_block(c.nodes)
-        blocks.append(block)
-        matrix[rows, rows] = block + (np.eye(c.nodes.n) if c.kind == "container" else 0.0)
+    op = Operator(curves, start)
+    z, blocks = op.z, op.blocks
 
     # each particle alone
     iso = {}
@@ -377,57 +375,16 @@ def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
                   "infinity": 0.0 if c.heave_free else constant, "data": data}
 
     # the correction w: right-hand side from the neighbours' isolated fields and the host
-    rhs = np.zeros(total)
+    rhs = -op.neighbours([iso[k]["sigma"] if k in iso else None for k in range(len(curves))])
     for k, c in enumerate(curves):
-        rows = slice(start[k], start[k + 1])
+        rows = op.rows(k)
         if c.kind == "particle":
             rhs[rows] -= host.value(c.nodes.z)
-        for j in iso:
-            if j != k:
-                rhs[rows] -= matrix[rows, start[j] : start[j + 1]] @ iso[j]["sigma"] + iso[j]["infinity"]
+        rhs[rows] -= sum(v["infinity"] for j, v in iso.items() if j != k)
 
-    cols, rows_extra, labels = [], [], []
-    pinned = []
-    for k, c in enumerate(curves):
-        if c.kind == "container":
-            continue
-        own = np.zeros(total)
-        own[start[k] : start[k + 1]] = 1.0
-        if c.heave_free:
-            cols.append(-own)
-            labels.append(("heave", k))
-        else:
-            cols.append(np.log(np.abs(z - c.centre)))
-            labels.append(("log", k))
-            pinned.append(len(cols) - 1)
-        rows_extra.append(own / c.nodes.n)
-        if c.tilt_free:
-            rel = c.nodes.z - c.centre
-            for part in (np.real, np.imag):
-                col = np.zeros(total)
-                col[start[k] : start[k + 1]] = -part(rel)
-                cols.append(col)
-                labels.append(("tilt", k))
-                row = np.zeros(total)
-                row[start[k] : start[k + 1]] = part(c.nodes.normal) * c.nodes.ds
-                rows_extra.append(row)
-    unbounded = container is None
-    if unbounded and pinned:
-        cols.append(np.ones(total))
-        labels.append(("infinity", -1))
-        rows_extra.append(None)  # the total flux: sum of the log coefficients
-    m = len(cols)
-    a = np.zeros((total + m, total + m))
-    a[:total, :total] = matrix
-    a[:total, total:] = np.column_stack(cols) if cols else np.zeros((total, 0))
-    for r, row in enumerate(rows_extra):
-        if row is None:
-            a[total + r, total + np.array(pinned)] = 1.0
-        else:
-            a[total + r, :total] = row
-    x = np.linalg.solve(a, np.concatenate([rhs, np.zeros(m)]))
-    tau, extra = x[:total], x[total:]
-
+    system = _System(op, curves, container is None)
+    x = system.solve(rhs)
+    tau, extra, labels = x[:total], x[total:], system.labels
     logs = [(curves[k].centre, extra[i]) for i, (kind, k) in enumerate(labels) if kind == "log"]
     heave = {k: extra[i] for i, (kind, k) in enumerate(labels) if kind == "heave"}
     tilt = {}
@@ -435,7 +392,148 @@ def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
         if kind == "tilt":
             tilt.setdefault(k, []).append(extra[i])
     w_inf = next((extra[i] for i, (kind, _) in enumerate(labels) if kind == "infinity"), 0.0)
-    return _finish(curves, host, iso, blocks, start, tau, logs, heave, tilt, w_inf, gamma)
+    state = _finish(curves, host, iso, blocks, start, tau, logs, heave, tilt, w_inf, gamma)
+    if not op.dense:  # the multipole sums' precision, relative to the particles' own fields
+        state["rounding"] += FMM_PRECISION * float(np.sum(np.abs(state["self_energies"])))
+    state["iterations"] = system.iterations
+    return state
+
+
+class _System:
+    """The augmented system: double layers plus heave, tilt, logarithm and height-at-infinity unknowns.
+
+    Columns: per exterior curve, its heave (free) or its logarithm (pinned in heave); its
+    tilts (free tilt); the height at infinity on an unbounded interface with a pinned curve.
+    Rows: per exterior curve, the density's mean (the double layer's null space) and its
+    dipole moment (free tilt); the total flux (no net force on an unbounded interface).
+    Solved directly when the operator is assembled and small, otherwise by GMRES with the
+    curves' own blocks (the isolated problems) as a block-diagonal preconditioner.
+    """
+
+    def __init__(self, op, curves, unbounded):
+        self.op, self.iterations = op, 0
+        n = op.total
+        cols, rows, labels, pinned = [], [], [], []
+        for k, c in enumerate(curves):
+            if c.kind == "container":
+                continue
+            if c.heave_free:
+                cols.append(("local", k, -np.ones(c.nodes.n)))
+                labels.append(("heave", k))
+            else:
+                cols.append(("log", k, None))
+                labels.append(("log", k))
+                pinned.append(len(cols) - 1)
+            rows.append((k, np.ones(c.nodes.n) / c.nodes.n))
+            if c.tilt_free:
+                rel = c.nodes.z - c.centre
+                for part in (np.real, np.imag):
+                    cols.append(("local", k, -part(rel)))
+                    labels.append(("tilt", k))
+                    rows.append((k, part(c.nodes.normal) * c.nodes.ds))
+        self.flux = unbounded and bool(pinned)
+        if self.flux:
+            cols.append(("ones", -1, None))
+            labels.append(("infinity", -1))
+        self.cols, self.rows, self.labels, self.pinned = cols, rows, labels, pinned
+        self.m = len(cols)
+        centres = np.array([curves[k].centre for kind, k, _ in cols if kind == "log"])
+        self.logs = np.log(np.abs(op.z[:, None] - centres[None, :])) if len(centres) else np.zeros((n, 0))
+        self.n = n
+
+    def _matvec(self, x):
+        n, op = self.n, self.op
+        tau, e = x[:n], x[n:]
+        y = np.zeros(n + self.m)
+        y[:n] = op.apply(tau)
+        li = 0
+        for i, (kind, k, v) in enumerate(self.cols):
+            if kind == "local":
+                y[op.rows(k)] += v * e[i]
+            elif kind == "log":
+                y[:n] += self.logs[:, li] * e[i]
+                li += 1
+            else:
+                y[:n] += e[i]
+        for r, (k, v) in enumerate(self.rows):
+            y[n + r] = v @ tau[op.rows(k)]
+        if self.flux:
+            y[n + len(self.rows)] = e[self.pinned].sum()
+        return y
+
+    def _dense(self):
+        n = self.n
+        a = np.zeros((n + self.m, n + self.m))
+        a[:n, :n] = self.op.matrix
+        li = 0
+        for i, (kind, k, v) in enumerate(self.cols):
+            if kind == "local":
+                a[self.op.rows(k), n + i] = v
+            elif kind == "log":
+                a[:n, n + i] = self.logs[:, li]
+                li += 1
+            else:
+                a[:n, n + i] = 1.0
+        for r, (k, v) in enumerate(self.rows):
+            a[n + r, self.op.rows(k)] = v
+        if self.flux:
+            a[n + len(self.rows), n + np.array(self.pinned)] = 1.0
+        return a
+
+    def solve(self, rhs):
+        b = np.concatenate([rhs, np.zeros(self.m)])
+        if self.op.dense and self.n <= DIRECT:
+            return np.linalg.solve(self._dense(), b)
+        return self._gmres(b)
+
+    def _gmres(self, b):
+        from scipy.linalg import lu_factor, lu_solve
+        from scipy.sparse.linalg import LinearOperator, gmres
+
+        n, op = self.n, self.op
+        # block-diagonal preconditioner: each curve's own block with its own columns and rows
+        local = []
+        for k, c in enumerate(op.curves):
+            own = [i for i, (kind, kk, _) in enumerate(self.cols) if kk == k]
+            own_rows = [r for r, (kk, _) in enumerate(self.rows) if kk == k]
+            nk = c.nodes.n
+            a = np.zeros((nk + len(own), nk + len(own)))
+            a[:nk, :nk] = op.blocks[k] + (np.eye(nk) if c.kind == "container" else 0.0)
+            for col, i in enumerate(own):
+                kind, _, v = self.cols[i]
+                a[:nk, nk + col] = v if kind == "local" else self.logs[op.rows(k), self.pinned.index(i)]
+            for row, r in enumerate(own_rows):
+                a[nk + row, :nk] = self.rows[r][1]
+            if len(own) != len(own_rows):  # a container: no extra unknowns
+                a = a[:nk, :nk]
+                own, own_rows = [], []
+            local.append((op.rows(k), own, own_rows, lu_factor(a)))
+
+        def precondition(y):
+            x = y.copy()
+            for rows, own, own_rows, lu in local:
+                part = np.concatenate([y[rows], y[n + np.array(own_rows, dtype=int)]])
+                sol = lu_solve(lu, part)
+                x[rows] = sol[: rows.stop - rows.start]
+                x[n + np.array(own, dtype=int)] = sol[rows.stop - rows.start :]
+            return x
+
+        size = n + self.m
+        a = LinearOperator((size, size), matvec=self._matvec, dtype=float)
+        m = LinearOperator((size, size), matvec=precondition, dtype=float)
+        count = [0]
+
+        def callback(_):
+            count[0] += 1
+
+        x, info = gmres(a, b, M=m, rtol=1e-14, atol=0.0, restart=100, maxiter=3, callback=callback,
+                        callback_type="pr_norm")
+        self.iterations = count[0]
+        if info != 0:
+            residual = np.linalg.norm(self._matvec(x) - b) / np.linalg.norm(b)
+            if residual > 1e-10:
+                raise RuntimeError(f"GMRES did not converge (relative residual {residual:.1e})")
+        return x
 
 
 def _finish(curves, host, iso, blocks, start, tau, logs, dheave, dtilt, w_inf, gamma):
