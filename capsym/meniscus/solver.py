@@ -135,6 +135,9 @@ class Solution:
         A-posteriori estimate of the energy's error: its change from a solve with 2/3 of
         the nodes, plus rounding; the solve converges spectrally, so this bounds the error
         of the returned (finer) solution.
+    self_error : float
+        The same for the particles' own energies (largest change of any), so that
+        ``total_energy`` is good to ``error + N self_error``.
     force_error : float
         The same for the forces and torques (largest change of any component).
     nodes : ndarray (N_curves,)
@@ -149,6 +152,7 @@ class Solution:
     heave: np.ndarray
     tilt: np.ndarray
     error: float
+    self_error: float
     force_error: float
     nodes: np.ndarray
     gamma: float
@@ -681,14 +685,17 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
         state = _solve_once(particles, host, container, curves, base, bumps, scale, gamma)
         if previous is not None:
             change = abs(state["energy"] - previous["energy"])
-            floor = 64 * _EPS * float(np.sum(np.abs(state["self_energies"])))
+            self_change = float(np.max(np.abs(state["self_energies"] - previous["self_energies"])))
+            own = float(np.sum(np.abs(state["self_energies"])))
+            floor = 64 * _EPS * own
             goal = max(tol * abs(state["energy"]), floor, state["rounding"])
-            if change <= goal:
+            if change <= goal and self_change <= max(tol * own, floor):
                 break
             if 1.5 * sum(state["nodes"]) > MAX_NODES:
                 raise ValueError(
                     f"tol={tol:g} is not reached within the node budget ({MAX_NODES}): the energy "
-                    f"{state['energy']:.6g} changed by {change:.2g} at {sum(state['nodes'])} nodes"
+                    f"{state['energy']:.6g} changed by {change:.2g} (the particles' own energies by "
+                    f"{self_change:.2g}) at {sum(state['nodes'])} nodes"
                 )
         previous, scale = state, 1.5 * scale
     force_change = max(
@@ -706,6 +713,7 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
         heave=state["heave"],
         tilt=state["tilt"],
         error=float(change + state["rounding"]),
+        self_error=float(self_change + floor),
         force_error=force_change,
         nodes=state["nodes"],
         gamma=float(gamma),
