@@ -7,7 +7,9 @@ On the nodes of every curve, ``apply(tau)`` is the exterior limit of the double 
 sum_j q_j / (z_i - z_j) of the Laplace fast multipole method of FMMLIB2D (``pyfmmlib``),
 whose own-curve part is then corrected exactly: the trapezoidal sum over a curve's own
 nodes is what the subtracted self block needs, less the density at the target times the
-row sum.  Its relative precision (measured 3e-16 of the largest sum at ``iprec=4``;
+row sum.  (The neighbours' fields are then a total less a curve's own field: far apart they
+keep the multipole precision relative to the own field, not to themselves; the assembled
+path never forms that difference.)  Its relative precision (measured 3e-16 of the largest sum at ``iprec=4``;
 taken as 1e-14 of the particles' own fields) is an error floor the solution reports.
 """
 
@@ -81,11 +83,13 @@ class Operator:
         """At each node, the double layers of the other curves only (densities per curve, or None)."""
         tau = np.concatenate([np.zeros(c.nodes.n) if d is None else d for c, d in zip(self.curves, densities, strict=True)])
         if self.dense:
-            out = self.matrix @ tau
-            for k, d in enumerate(densities):
-                if d is not None:
-                    rows = self.rows(k)
-                    out[rows] -= self.matrix[rows, rows] @ d
+            # skip each curve's own block rather than subtract it: far apart, the neighbours'
+            # fields are small against a curve's own, and a difference would lose their digits
+            out = np.empty(self.total)
+            for k in range(len(self.curves)):
+                rows = self.rows(k)
+                out[rows] = self.matrix[rows, : rows.start] @ tau[: rows.start]
+                out[rows] += self.matrix[rows, rows.stop :] @ tau[rows.stop :]
             return out
         out = self._cauchy(tau)
         for k, d in enumerate(densities):
