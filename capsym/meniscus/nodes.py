@@ -75,6 +75,7 @@ class CurveNodes:
     theta: np.ndarray
     z: np.ndarray
     zt: np.ndarray
+    uniform: bool = False  # nodes uniform in the shape's own parameter
 
     @property
     def n(self) -> int:
@@ -128,4 +129,4 @@ def place(shape, n_base: int, bumps: list[Bump], scale: float = 1.0) -> CurveNod
         total = n_base + sum(n_bumps)
         spec = [(b.at, max(0.0, 1.0 - b.width), b.nodes / total) for b in bumps]
         theta, dtheta = _invert(n, n_base / total, spec)
-    return CurveNodes(theta=theta, z=shape.z(theta), zt=shape.dz(theta) * dtheta)
+    return CurveNodes(theta=theta, z=shape.z(theta), zt=shape.dz(theta) * dtheta, uniform=not bumps)

@@ -558,7 +558,7 @@ def _finish(curves, host, iso, blocks, start, tau, logs, dheave, dtilt, w_inf, g
         log_dn = sum((coef * np.real(np.conj(nd.normal) * (nd.z - cz)) / np.abs(nd.z - cz) ** 2
                       for cz, coef in logs), np.zeros(nd.n))
         f, g = iso[k]["f"], delta - hv
-        radius = c.shape.radius if isinstance(c.shape, Circle) and _uniform(nd) else None
+        radius = c.shape.radius if isinstance(c.shape, Circle) and nd.uniform else None
         # the double layers' interior limits (exterior value + density) and their normal derivative
         inner = np.column_stack([f + iso[k]["sigma"], g - log_v + t_k])
         du, dv = kernels.interior_dtn(nd, blocks[k], inner, radius).T
@@ -601,10 +601,6 @@ def _finish(curves, host, iso, blocks, start, tau, logs, dheave, dtilt, w_inf, g
         "at_infinity": at_infinity,
         "nodes": np.array([c.nodes.n for c in curves]),
     }
-
-
-def _uniform(nd: CurveNodes) -> bool:
-    return bool(np.allclose(np.diff(nd.theta), 2 * np.pi / nd.n, rtol=0, atol=1e-13))
 
 
 def _energy_derivatives(state, step):
