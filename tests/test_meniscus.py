@@ -99,23 +99,65 @@ def test_a_free_disk_in_a_saddle_has_the_pinned_closure_energy_and_torque(alpha)
     dc0, h = 0.02, 0.05
     sol = solve([Particle(Circle((0.3, -0.2), 1.0), quadrupole(h, alpha))], host=Saddle(dc0))
     assert sol.energy == pytest.approx(curvature.curvature_energy(dc0, a=1.0, h=h, alpha=alpha), rel=1e-11)
-    assert sol.torques[0] == pytest.approx(curvature.curvature_torque(dc0, a=1.0, h=h, alpha=alpha), abs=1e-13)
+    assert sol.torques[0] == pytest.approx(
+        curvature.curvature_torque(dc0, a=1.0, h=h, alpha=alpha), abs=1e-13
+    )
     assert sol.forces[0] == pytest.approx([0.0, 0.0], abs=1e-15)  # a uniform saddle pushes nowhere
 
 
 def test_a_free_particle_rides_a_tilted_plane_at_no_cost():
-    sol = solve([Particle(Ellipse((0.5, 0.2), 1.0, 0.5, 0.3), elliptic_quadrupole(0.05))], host=Tilt(0.01, -0.02))
+    sol = solve(
+        [Particle(Ellipse((0.5, 0.2), 1.0, 0.5, 0.3), elliptic_quadrupole(0.05))], host=Tilt(0.01, -0.02)
+    )
     assert sol.tilt[0] == pytest.approx([0.01, -0.02], rel=1e-12)
     # it tilts with the plane: the only cost is the projected hole, (1/2) A |grad h|^2,
     # less the host's own Dirichlet energy over the hole, (1/2) A |grad h|^2: zero
     assert sol.energy == pytest.approx(0.0, abs=1e-15)
 
 
+@pytest.mark.parametrize("shape", [Circle((0.2, 0.1), 1.3), Ellipse((0, 0), 1.0, 0.6, 0.4)])
+def test_a_free_particle_relieves_half_its_own_dipole_by_tilting(shape):
+    """Data d cos phi: the energy (1/2) int |grad h|^2 + (1/2) A |t|^2 is least at a tilt
+    that halves the dipole on a circle (E = pi d^2 / 4 there); on any shape the tilt is
+    where the energy is stationary, checked by the energy of held tilts either side."""
+    d = 0.03
+    free = solve([Particle(shape, undulation(1, d, 0.5))])
+    if isinstance(shape, Circle):
+        radius = shape.radius
+        assert free.tilt[0] == pytest.approx(
+            -d / (2 * radius) * np.array([math.cos(0.5), math.sin(0.5)]), rel=1e-12
+        )
+        assert free.self_energies[0] == pytest.approx(math.pi * d**2 / 4, rel=1e-12)
+    tilt = free.tilt[0]
+
+    def held(t):
+        # the same particle pinned at tilt t (its projected-area cost added by hand)
+        def rel(theta):
+            return shape.z(theta) - complex(*shape.centre)
+
+        def data(theta):
+            return (
+                d * np.cos(shape.polar_angle(theta) - 0.5) + t[0] * rel(theta).real + t[1] * rel(theta).imag
+            )
+
+        sol = solve([Particle(shape, data, free="heave")], tol=1e-12)
+        return sol.self_energies[0] + 0.5 * shape.area * (t @ t)
+
+    step = 1e-3 * abs(d)
+    for e in (np.array([step, 0.0]), np.array([0.0, step])):
+        assert held(tilt + e) - held(tilt - e) == pytest.approx(0.0, abs=1e-10 * held(tilt))
+    assert held(tilt) == pytest.approx(free.self_energies[0], rel=1e-10)
+
+
 def _scene():
     return [
         Particle(Circle((0.0, 0.0), 1.0), quadrupole(0.1, 0.2)),
         Particle(Ellipse((2.6, 0.4), 1.2, 0.5, 0.7), elliptic_quadrupole(0.08)),
-        Particle(Polygon([(-1.2, 2.0), (0.8, 2.0), (0.8, 2.6), (-1.2, 2.6)], corner_radius=0.1), quadrupole(0.05, 1.0), free="heave"),
+        Particle(
+            Polygon([(-1.2, 2.0), (0.8, 2.0), (0.8, 2.6), (-1.2, 2.6)], corner_radius=0.1),
+            quadrupole(0.05, 1.0),
+            free="heave",
+        ),
     ]
 
 
@@ -126,7 +168,9 @@ def test_translating_rotating_and_permuting_the_scene_changes_nothing():
     turned = solve([p.moved(shift, beta) for p in scene], tol=1e-11)
     assert turned.energy == pytest.approx(base.energy, rel=1e-11)
     rot = np.array([[math.cos(beta), -math.sin(beta)], [math.sin(beta), math.cos(beta)]])
-    assert turned.forces == pytest.approx(base.forces @ rot.T, rel=1e-8, abs=1e-12 * np.abs(base.forces).max())
+    assert turned.forces == pytest.approx(
+        base.forces @ rot.T, rel=1e-8, abs=1e-12 * np.abs(base.forces).max()
+    )
     assert turned.torques == pytest.approx(base.torques, rel=1e-8, abs=1e-12 * np.abs(base.torques).max())
     order = [2, 0, 1]
     permuted = solve([scene[k] for k in order], tol=1e-11)
@@ -144,9 +188,12 @@ def test_stress_forces_and_torques_equal_the_energy_derivatives():
 
 def test_the_three_body_energy_falls_as_the_eighth_power():
     """Three free quadrupoles on a triangle: what a sum of pair energies misses."""
+
     def non_additive(side):
         centres = [side / math.sqrt(3) * np.exp(2j * math.pi * k / 3) for k in range(3)]
-        ps = [Particle(Circle((c.real, c.imag), 1.0), quadrupole(0.1, 0.3 * k)) for k, c in enumerate(centres)]
+        ps = [
+            Particle(Circle((c.real, c.imag), 1.0), quadrupole(0.1, 0.3 * k)) for k, c in enumerate(centres)
+        ]
         pairs = sum(solve([ps[i], ps[j]]).energy for i in range(3) for j in range(i + 1, 3))
         return solve(ps).energy - pairs
 
@@ -175,9 +222,13 @@ def test_the_height_field_meets_the_contact_line_data():
     p = _scene()[0]
     phi = np.linspace(0, 2 * np.pi, 7)
     x, y = 1.02 * np.cos(phi), 1.02 * np.sin(phi)  # just outside particle 0
-    on_line = 0.1 * np.cos(2 * (phi - 0.2)) + sol.heave[0] + sol.tilt[0] @ np.array([np.cos(phi), np.sin(phi)])
+    on_line = (
+        0.1 * np.cos(2 * (phi - 0.2)) + sol.heave[0] + sol.tilt[0] @ np.array([np.cos(phi), np.sin(phi)])
+    )
     slope = sol.slope(x, y)
-    assert sol.height(x, y) == pytest.approx(on_line + 0.02 * (slope[:, 0] * np.cos(phi) + slope[:, 1] * np.sin(phi)), abs=2e-4)
+    assert sol.height(x, y) == pytest.approx(
+        on_line + 0.02 * (slope[:, 0] * np.cos(phi) + slope[:, 1] * np.sin(phi)), abs=2e-4
+    )
     # the interface returns to its datum; particle 2's tilt is held, so a dipole remains: 1/r
     assert sol.height(0.0, 1e3) / sol.height(0.0, 2e3) == pytest.approx(2.0, rel=3e-2)
     assert p.shape.radius == 1.0
@@ -187,7 +238,11 @@ def test_the_height_field_meets_the_contact_line_data():
     ("particles", "kwargs", "message"),
     [
         ([], {}, "at least one Particle"),
-        ([Particle(Circle((0, 0), 1.0)), Particle(Circle((1.5, 0), 1.0))], {}, "particle 0 and particle 1 touch or overlap"),
+        (
+            [Particle(Circle((0, 0), 1.0)), Particle(Circle((1.5, 0), 1.0))],
+            {},
+            "particle 0 and particle 1 touch or overlap",
+        ),
         ([Particle(Circle((0, 0), 1.0)), Particle(Circle((2.0, 0), 1.0))], {}, "touch or overlap"),
         ([Particle(Circle((0, 0), 1.0))], {"container": Circle((0.5, 0), 1.2)}, "not inside the container"),
         ([Particle(Circle((0, 0), 1.0))], {"tol": 0.0}, "tol must be"),

@@ -44,21 +44,36 @@ def _convergence_rows():
     from capsym import pair
 
     rows = []
-    circles = [Particle(Circle((0, 0), 1.0), quadrupole(0.1, 0.3)), Particle(Circle((2.1, 0), 1.0), quadrupole(0.07, 0.2))]
+    circles = [
+        Particle(Circle((0, 0), 1.0), quadrupole(0.1, 0.3)),
+        Particle(Circle((2.1, 0), 1.0), quadrupole(0.07, 0.2)),
+    ]
     ref = pair.energy(2.1, a=1.0, h1=0.1, h2=0.07, alpha1=0.3, alpha2=0.2, tol=1e-13)
     cases = [("two circles, gap 0.1 (vs bipolar series)", circles, ref)]
     for aspect in (1, 2, 5, 10):
         b = 1.0 / aspect
         shapes = [Ellipse((0, 0), 1.0, b, math.pi / 2), Ellipse((2 * b + 0.2, 0), 1.0, b, math.pi / 2)]
-        cases.append((f"two ellipses side by side, aspect {aspect}, gap 0.2", [Particle(s, elliptic_quadrupole(0.1)) for s in shapes], None))
+        cases.append(
+            (
+                f"two ellipses side by side, aspect {aspect}, gap 0.2",
+                [Particle(s, elliptic_quadrupole(0.1)) for s in shapes],
+                None,
+            )
+        )
     rect = [(-2, -0.5), (2, -0.5), (2, 0.5), (-2, 0.5)]
-    cases.append(("rounded rectangle 4 x 1, corner radius 0.1", [Particle(Polygon(rect, 0.1), quadrupole(0.1)), Particle(Circle((0, 2.0), 1.0), quadrupole(0.1))], None))
+    cases.append(
+        (
+            "rounded rectangle 4 x 1, corner radius 0.1",
+            [Particle(Polygon(rect, 0.1), quadrupole(0.1)), Particle(Circle((0, 2.0), 1.0), quadrupole(0.1))],
+            None,
+        )
+    )
     for label, particles, reference in cases:
         scales = (0.5, 0.75, 1.0, 1.5)
         values = [_at_scale(particles, s) for s in scales]
         if reference is None:
             reference = _at_scale(particles, 2.25 * scales[-1])[0]
-        for (energy, nodes) in values:
+        for energy, nodes in values:
             rows.append([label, nodes, f"{abs(energy - reference) / abs(reference):.1e}"])
     return rows
 
@@ -71,7 +86,11 @@ def _timing_rows(sizes=(2, 10, 30, 100, 300, 1000)):
         sol = solve(particles, tol=1e-8)
         seconds = time.perf_counter() - start
         points.append((n, seconds))
-        path = "direct" if sol.nodes.sum() <= _solver.DIRECT else ("GMRES, assembled" if sol.nodes.sum() <= 6000 else "GMRES, FMM")
+        path = (
+            "direct"
+            if sol.nodes.sum() <= _solver.DIRECT
+            else ("GMRES, assembled" if sol.nodes.sum() <= 6000 else "GMRES, FMM")
+        )
         rows.append([n, int(sol.nodes.sum()), path, f"{seconds:.2f}", f"{sol.error / abs(sol.energy):.1e}"])
     n, t = np.array(points).T
     big = n >= 30

@@ -106,7 +106,11 @@ class Harmonic(Host):
         # h'(z) = h(R^-1 (z - shift - about) + about): expand about the moved centre
         rot = np.exp(-1j * rotation)
         c = [coef * rot**n for n, coef in enumerate(self.coefficients)]
-        centre = (complex(*self.centre) - complex(*about)) * np.exp(1j * rotation) + complex(*about) + complex(*shift)
+        centre = (
+            (complex(*self.centre) - complex(*about)) * np.exp(1j * rotation)
+            + complex(*about)
+            + complex(*shift)
+        )
         return Harmonic(tuple(c), (centre.real, centre.imag))
 
 
@@ -159,5 +163,9 @@ class Micropost(Host):
         return -self.slope * w / np.abs(w) ** 2
 
     def moved(self, shift=(0.0, 0.0), rotation=0.0, about=(0.0, 0.0)):
-        centre = (complex(*self.centre) - complex(*about)) * np.exp(1j * rotation) + complex(*about) + complex(*shift)
+        centre = (
+            (complex(*self.centre) - complex(*about)) * np.exp(1j * rotation)
+            + complex(*about)
+            + complex(*shift)
+        )
         return Micropost(self.Rm, self.psi, self.Hm, (centre.real, centre.imag))

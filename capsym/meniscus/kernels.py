@@ -50,7 +50,9 @@ def cauchy_matrix(nodes: CurveNodes) -> np.ndarray:
     return c
 
 
-def interior_dtn(nodes: CurveNodes, block: np.ndarray, values: np.ndarray, circle_radius: float | None = None):
+def interior_dtn(
+    nodes: CurveNodes, block: np.ndarray, values: np.ndarray, circle_radius: float | None = None
+):
     """d u / dn on the curve for each column of ``values`` (n, k): u harmonic inside, u = values there.
 
     n is the normal out of the enclosed region.  For a circle with uniform nodes this is the

@@ -121,7 +121,7 @@ class CurveNodes:
 def place(shape, n_base: int, bumps: list[Bump], scale: float = 1.0) -> CurveNodes:
     """Nodes on ``shape``: n_base spread uniformly in its parameter plus the bumps, all times ``scale``."""
     n_bumps = [b.nodes for b in bumps]
-    n = int(math.ceil(scale * (n_base + sum(n_bumps))))
+    n = math.ceil(scale * (n_base + sum(n_bumps)))
     n += n % 2  # even counts: the FFT derivative's Nyquist mode is dropped symmetrically
     if not bumps:
         theta, dtheta = 2 * np.pi * np.arange(n) / n, np.ones(n)

@@ -36,9 +36,7 @@ class Operator:
         self.z = np.concatenate([c.nodes.z for c in curves])
         self.weights = np.concatenate([c.nodes.zt * c.nodes.dt / (2j * np.pi) for c in curves])
         self.blocks = [kernels.self_block(c.nodes) for c in curves]
-        self.inside = np.concatenate(
-            [np.full(c.nodes.n, c.kind == "container", dtype=float) for c in curves]
-        )
+        self.inside = np.concatenate([np.full(c.nodes.n, c.kind == "container", dtype=float) for c in curves])
         self.dense = self.total <= DENSE
         if self.dense:
             diff = self.z[None, :] - self.z[:, None]
@@ -63,8 +61,23 @@ class Operator:
         n = self.total
         q = density * self.weights
         out = pyfmmlib.lfmm2dparttarg(
-            4, self._sources, 1, q, 0, np.zeros(n, complex), np.zeros((2, n)), 0, 1, 0,
-            1, np.zeros((2, 1)), 0, np.zeros(1, complex), 0, np.zeros((2, 1), complex), 0,
+            4,
+            self._sources,
+            1,
+            q,
+            0,
+            np.zeros(n, complex),
+            np.zeros((2, n)),
+            0,
+            1,
+            0,
+            1,
+            np.zeros((2, 1)),
+            0,
+            np.zeros(1, complex),
+            0,
+            np.zeros((2, 1), complex),
+            0,
             np.zeros((3, 1), complex),
         )
         if out[0] != 0:
@@ -81,7 +94,9 @@ class Operator:
 
     def neighbours(self, densities):
         """At each node, the double layers of the other curves only (densities per curve, or None)."""
-        tau = np.concatenate([np.zeros(c.nodes.n) if d is None else d for c, d in zip(self.curves, densities, strict=True)])
+        tau = np.concatenate(
+            [np.zeros(c.nodes.n) if d is None else d for c, d in zip(self.curves, densities, strict=True)]
+        )
         if self.dense:
             # skip each curve's own block rather than subtract it: far apart, the neighbours'
             # fields are small against a curve's own, and a difference would lose their digits

@@ -149,7 +149,9 @@ class Ellipse(Shape):
         object.__setattr__(self, "a", _positive("a", self.a))
         object.__setattr__(self, "b", _positive("b", self.b))
         if self.b > self.a:
-            raise ValueError(f"an Ellipse needs a >= b (a is the major semi-axis); got a={self.a}, b={self.b}")
+            raise ValueError(
+                f"an Ellipse needs a >= b (a is the major semi-axis); got a={self.a}, b={self.b}"
+            )
         angle = self.angle
         if isinstance(angle, bool) or not isinstance(angle, int | float | np.integer | np.floating):
             raise TypeError(f"angle must be a number; got {angle!r}")
@@ -162,7 +164,9 @@ class Ellipse(Shape):
 
     def z(self, theta):
         t = np.asarray(theta)
-        return complex(*self.centre) + np.exp(1j * self.angle) * (self.a * np.cos(t) + 1j * self.b * np.sin(t))
+        return complex(*self.centre) + np.exp(1j * self.angle) * (
+            self.a * np.cos(t) + 1j * self.b * np.sin(t)
+        )
 
     def dz(self, theta):
         t = np.asarray(theta)
@@ -206,7 +210,9 @@ class Polygon(Shape):
         except (TypeError, ValueError) as err:
             raise TypeError(f"vertices must be an (n, 2) array of numbers; got {self.vertices!r}") from err
         if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3 or not np.all(np.isfinite(v)):
-            raise ValueError(f"vertices must be an (n, 2) array of finite numbers, n >= 3; got shape {v.shape}")
+            raise ValueError(
+                f"vertices must be an (n, 2) array of finite numbers, n >= 3; got shape {v.shape}"
+            )
         edges = np.roll(v, -1, axis=0) - v
         lengths = np.hypot(edges[:, 0], edges[:, 1])
         if np.any(lengths <= 0):
@@ -227,7 +233,9 @@ class Polygon(Shape):
                 f"reported); got {r}"
             )
         if r > 0.25 * lengths.min():
-            raise ValueError(f"corner_radius must be <= a quarter of the shortest edge, {0.25 * lengths.min():g}")
+            raise ValueError(
+                f"corner_radius must be <= a quarter of the shortest edge, {0.25 * lengths.min():g}"
+            )
         object.__setattr__(self, "vertices", v)
         object.__setattr__(self, "corner_radius", r)
         object.__setattr__(self, "centre", v.mean(axis=0))
@@ -316,7 +324,9 @@ class Curve(Shape):
             if xy.shape == (self.samples, 2):
                 xy = xy.T
             if xy.shape != (2, self.samples):
-                raise ValueError(f"the curve callable must return (x, y), each of shape theta.shape; got {xy.shape}")
+                raise ValueError(
+                    f"the curve callable must return (x, y), each of shape theta.shape; got {xy.shape}"
+                )
             zs = xy[0] + 1j * xy[1]
         else:
             try:
@@ -356,8 +366,11 @@ class Curve(Shape):
         near = np.minimum(np.abs(idx[:, None] - idx[None, :]), n - np.abs(idx[:, None] - idx[None, :])) > 3
         if np.any(dist[near] < 0.5 * seg.max()):
             raise ValueError("the curve intersects itself (or nearly touches itself)")
-        object.__setattr__(self, "base_nodes", int(min(4096, max(32, 2 * np.count_nonzero(
-            np.abs(coef) > 1e-15 * np.abs(coef).max())))))
+        object.__setattr__(
+            self,
+            "base_nodes",
+            int(min(4096, max(32, 2 * np.count_nonzero(np.abs(coef) > 1e-15 * np.abs(coef).max())))),
+        )
 
     def z(self, theta):
         theta = np.asarray(theta, dtype=float)
@@ -369,5 +382,9 @@ class Curve(Shape):
 
     def moved(self, shift=(0.0, 0.0), rotation=0.0, about=(0.0, 0.0)):
         t = 2 * np.pi * np.arange(self._coef.size) / self._coef.size
-        w = (self.z(t) - complex(*about)) * np.exp(1j * rotation) + complex(*about) + complex(*_point("shift", shift))
+        w = (
+            (self.z(t) - complex(*about)) * np.exp(1j * rotation)
+            + complex(*about)
+            + complex(*_point("shift", shift))
+        )
         return Curve(np.column_stack([w.real, w.imag]), centre=_rotate(self.centre, rotation, about) + shift)

@@ -13,8 +13,9 @@ plus, on each curve pinned in heave, a logarithm log|z - z_k| (its net vertical 
 height at infinity.  A free particle's unknown heave fills the double layer's null space on
 its curve instead of the logarithm (no net vertical force), and its unknown tilt is fixed
 by the zero torque about both horizontal axes, which (with the projected-area cost of the
-tilted contact line, as in ``capsym.pair``) is exactly the vanishing of the density's dipole
-moment, int tau n ds = 0 (result ``meniscus.free_tilt``).  Normal derivatives on a curve
+tilted contact line, as in ``capsym.pair``) is exactly a condition on the density's dipole
+moment: int sigma n ds = -int f n ds for the particle alone with data f, and int tau n ds = 0
+for the rest of the field (result ``meniscus.free_tilt``).  Normal derivatives on a curve
 come from the interior Dirichlet-to-Neumann map of the double layer's interior limit, so no
 hypersingular or near-singular integral is ever formed.
 
@@ -41,7 +42,7 @@ import numpy as np
 
 from capsym.meniscus import kernels
 from capsym.meniscus.geometry import approaches, inside
-from capsym.meniscus.heights import Height, as_height
+from capsym.meniscus.heights import as_height
 from capsym.meniscus.hosts import Host, Planar
 from capsym.meniscus.nodes import Bump, CurveNodes, place
 from capsym.meniscus.operator import FMM_PRECISION, Operator
@@ -252,12 +253,18 @@ def _validate(particles, host, container, tol, gamma):
             raise TypeError(f"particles[{k}] must be a Particle; got {p!r}")
     host = Planar() if host is None else host
     if not isinstance(host, Host):
-        raise TypeError(f"host must be a capsym.meniscus host (Planar, Tilt, Saddle, Harmonic, Micropost); got {host!r}")
+        raise TypeError(
+            f"host must be a capsym.meniscus host (Planar, Tilt, Saddle, Harmonic, Micropost); got {host!r}"
+        )
     if container is not None and not isinstance(container, Shape):
         raise TypeError(f"container must be a shape enclosing every particle; got {container!r}")
     if isinstance(tol, bool) or not isinstance(tol, int | float) or not 1e-14 <= tol < 1:
         raise ValueError(f"tol must be a number in [1e-14, 1); got {tol!r}")
-    if isinstance(gamma, bool) or not isinstance(gamma, int | float) or not (math.isfinite(gamma) and gamma > 0):
+    if (
+        isinstance(gamma, bool)
+        or not isinstance(gamma, int | float)
+        or not (math.isfinite(gamma) and gamma > 0)
+    ):
         raise ValueError(f"gamma must be a finite number > 0; got {gamma!r}")
     return particles, host, container
 
@@ -276,9 +283,10 @@ def _curves(particles, host, container):
     for a in approaches(shapes, within=0.5 * min(sizes)):
         i, j = exterior[a.i], exterior[a.j]
         point = np.array([0.0])
-        nested = inside(curves[j].shape, curves[i].shape.z(point))[0] or inside(
-            curves[i].shape, curves[j].shape.z(point)
-        )[0]
+        nested = (
+            inside(curves[j].shape, curves[i].shape.z(point))[0]
+            or inside(curves[i].shape, curves[j].shape.z(point))[0]
+        )
         if nested or a.distance < 1e-9 * max(sizes[i], sizes[j]):
             raise ValueError(f"{names[i]} and {names[j]} touch or overlap (gap {a.distance:.2g})")
     if container is not None:
@@ -344,7 +352,12 @@ def _isolated(c: _Curve, block: np.ndarray, data: np.ndarray):
     a[:n, :n] = block
     a[:n, n:] = np.column_stack(cols)
     a[n:, :n] = np.array(rows)
-    x = np.linalg.solve(a, np.concatenate([data, np.zeros(extra)]))
+    # zero torque about the horizontal axes: int sigma n ds = -int data n ds (result
+    # meniscus.free_tilt; the data's own dipole moment is half relieved by the tilt)
+    moments = [0.0]
+    if c.tilt_free:
+        moments += [-np.sum(data * nd.normal.real * nd.ds), -np.sum(data * nd.normal.imag * nd.ds)]
+    x = np.linalg.solve(a, np.concatenate([data, moments]))
     sigma, constant = x[:n], x[n]
     tilt = x[n + 1 : n + 3] if c.tilt_free else np.zeros(2)
     return sigma, constant, tilt
@@ -362,7 +375,7 @@ def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
         )
     start = np.concatenate([[0], np.cumsum(sizes)])
     op = Operator(curves, start)
-    z, blocks = op.z, op.blocks
+    blocks = op.blocks
 
     # each particle alone
     iso = {}
@@ -375,8 +388,14 @@ def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
         f = data + (constant + tilt[0] * rel.real + tilt[1] * rel.imag if c.heave_free else 0.0)
         if not c.tilt_free:
             f = data + (constant if c.heave_free else 0.0)
-        iso[k] = {"sigma": sigma, "f": f, "tilt": tilt, "heave": constant if c.heave_free else 0.0,
-                  "infinity": 0.0 if c.heave_free else constant, "data": data}
+        iso[k] = {
+            "sigma": sigma,
+            "f": f,
+            "tilt": tilt,
+            "heave": constant if c.heave_free else 0.0,
+            "infinity": 0.0 if c.heave_free else constant,
+            "data": data,
+        }
 
     # the correction w: right-hand side from the neighbours' isolated fields and the host
     rhs = -op.neighbours([iso[k]["sigma"] if k in iso else None for k in range(len(curves))])
@@ -530,8 +549,17 @@ class _System:
         def callback(_):
             count[0] += 1
 
-        x, info = gmres(a, b, M=m, rtol=1e-14, atol=0.0, restart=100, maxiter=3, callback=callback,
-                        callback_type="pr_norm")
+        x, info = gmres(
+            a,
+            b,
+            M=m,
+            rtol=1e-14,
+            atol=0.0,
+            restart=100,
+            maxiter=3,
+            callback=callback,
+            callback_type="pr_norm",
+        )
         self.iterations = count[0]
         if info != 0:
             residual = np.linalg.norm(self._matvec(x) - b) / np.linalg.norm(b)
@@ -555,8 +583,10 @@ def _finish(curves, host, iso, blocks, start, tau, logs, dheave, dtilt, w_inf, g
         hv, gv = host.value(nd.z), host.gradient(nd.z)
         dn_host = np.real(np.conj(nd.normal) * gv)
         log_v = sum((coef * np.log(np.abs(nd.z - cz)) for cz, coef in logs), np.zeros(nd.n))
-        log_dn = sum((coef * np.real(np.conj(nd.normal) * (nd.z - cz)) / np.abs(nd.z - cz) ** 2
-                      for cz, coef in logs), np.zeros(nd.n))
+        log_dn = sum(
+            (coef * np.real(np.conj(nd.normal) * (nd.z - cz)) / np.abs(nd.z - cz) ** 2 for cz, coef in logs),
+            np.zeros(nd.n),
+        )
         f, g = iso[k]["f"], delta - hv
         radius = c.shape.radius if isinstance(c.shape, Circle) and nd.uniform else None
         # the double layers' interior limits (exterior value + density) and their normal derivative
@@ -673,7 +703,9 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
     """
     particles, host, container = _validate(particles, host, container, tol, gamma)
     if not (isinstance(lc, int | float) and not isinstance(lc, bool)) or lc != math.inf:
-        raise ValueError(f"lc must be math.inf: gravity (a finite capillary length) is not solved yet; got {lc!r}")
+        raise ValueError(
+            f"lc must be math.inf: gravity (a finite capillary length) is not solved yet; got {lc!r}"
+        )
     curves = _curves(particles, host, container)
     base, bumps = _plan(curves, tol)
     scale, previous = 1.0, None
@@ -698,8 +730,12 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
         float(np.max(np.abs(state["forces"] - previous["forces"]), initial=0.0)),
         float(np.max(np.abs(state["torques"] - previous["torques"]), initial=0.0)),
     )
-    state.update(curves=curves, host=host, particles=particles,
-                 kwargs={"host": host, "container": container, "tol": tol, "gamma": gamma})
+    state.update(
+        curves=curves,
+        host=host,
+        particles=particles,
+        kwargs={"host": host, "container": container, "tol": tol, "gamma": gamma},
+    )
     return Solution(
         energy=float(state["energy"]),
         total_energy=float(state["energy"] + state["self_energies"].sum()),

@@ -19,6 +19,7 @@ PAPER = {
     "experiments": "Experimental observations",
     "near_field": "Near-field repulsion",
     "micropost": "Curved interface",
+    "meniscus": "The general meniscus (capsym's solver, not a section of the review)",
 }
 
 #: modules of capsym.sections holding derivations, in the paper's order
@@ -32,6 +33,7 @@ MODULES = (
     "electrostatics",
     "micropost",
     "greens",
+    "meniscus",
 )
 
 
