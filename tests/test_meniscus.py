@@ -24,7 +24,9 @@ from capsym.meniscus import (
     Saddle,
     Tilt,
     elliptic_quadrupole,
+    fourier,
     quadrupole,
+    samples,
     solve,
     undulation,
 )
@@ -275,6 +277,22 @@ def test_bad_scenes_are_refused_with_a_message_that_names_the_culprit(particles,
 def test_bad_shapes_and_data_are_refused(make, message):
     with pytest.raises((ValueError, TypeError), match=message):
         make()
+
+
+def test_data_as_fourier_modes_or_samples_give_the_same_solution():
+    theta = 2 * np.pi * np.arange(16) / 16
+    shape = Circle((0.0, 0.0), 1.0)
+    ways = [
+        quadrupole(0.1, 0.3),
+        fourier([0, 0, 0.1 * np.exp(-0.6j)]),
+        samples(0.1 * np.cos(2 * theta - 0.6)),
+    ]
+    energies = [solve([Particle(shape, w)]).self_energies[0] for w in ways]
+    assert energies == pytest.approx([math.pi * 0.01] * 3, rel=1e-13)
+    with pytest.raises(ValueError, match="do not resolve"):
+        samples([0.0, 1.0, 0.0, 1.0, 0.0, 1.0])
+    with pytest.raises(ValueError, match="at least 3"):
+        samples([0.1, 0.2])
 
 
 def test_a_height_callable_of_the_wrong_shape_is_refused():

@@ -4,7 +4,7 @@ See ``capsym.meniscus.solver`` for the method.  Units as in the rest of capsym: 
 any unit L, gamma in energy / L^2, energies in that unit, forces in energy / L.
 """
 
-from capsym.meniscus.heights import Height, elliptic_quadrupole, quadrupole, undulation
+from capsym.meniscus.heights import Height, elliptic_quadrupole, fourier, quadrupole, samples, undulation
 from capsym.meniscus.hosts import Harmonic, Host, Micropost, Planar, Saddle, Tilt
 from capsym.meniscus.shapes import Circle, Curve, Ellipse, Polygon, Shape
 from capsym.meniscus.solver import Particle, Solution, solve
@@ -25,7 +25,9 @@ __all__ = [
     "Solution",
     "Tilt",
     "elliptic_quadrupole",
+    "fourier",
     "quadrupole",
+    "samples",
     "solve",
     "undulation",
 ]

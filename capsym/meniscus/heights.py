@@ -8,6 +8,9 @@ and returns the pinned height there (length).  The helpers build the data people
 - ``elliptic_quadrupole(H)``: H cos 2 eta on an ``Ellipse``, eta its elliptic angle in its
   own frame (tips at eta = 0, pi), so H > 0 raises the tips; it turns with the ellipse;
 - ``undulation(n, amplitude, phase)``: amplitude cos n(phi - phase);
+- ``fourier(coefficients)``: Re sum_n c_n e^{i n theta} in the shape's own parameter;
+- ``samples(values)``: heights at M points uniform in the shape's parameter (their
+  trigonometric interpolant, which must resolve them);
 - a number: a flat contact line at that height; a vectorised callable of theta; or the sum
   of any of these (``+``).
 """
@@ -22,7 +25,7 @@ import numpy as np
 
 from capsym.meniscus.shapes import Ellipse, Shape
 
-__all__ = ["Height", "as_height", "elliptic_quadrupole", "quadrupole", "undulation"]
+__all__ = ["Height", "as_height", "elliptic_quadrupole", "fourier", "quadrupole", "samples", "undulation"]
 
 
 def _number(name: str, value) -> float:
@@ -128,6 +131,63 @@ class Function(Height):
         if not np.all(np.isfinite(out)):
             raise ValueError("the height callable returned a non-finite value")
         return out
+
+
+@dataclass(frozen=True)
+class Fourier(Height):
+    """Re sum_n c_n e^{i n theta}, theta the shape's own parameter (c_0 real or not: its real part)."""
+
+    coefficients: tuple
+
+    @property
+    def bandwidth(self):
+        return len(self.coefficients) - 1
+
+    def on(self, shape, theta):
+        theta = np.asarray(theta, dtype=float)
+        n = np.arange(len(self.coefficients))
+        return np.real(np.exp(1j * np.multiply.outer(theta, n)) @ np.asarray(self.coefficients))
+
+
+def fourier(coefficients) -> Height:
+    """Height Re sum_n c_n e^{i n theta} (c_n complex, length units) in the shape's parameter."""
+    try:
+        c = np.asarray(coefficients, dtype=complex).ravel()
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"coefficients must be numbers; got {coefficients!r}") from err
+    if c.size == 0 or not np.all(np.isfinite(c)):
+        raise ValueError("coefficients must be a non-empty list of finite numbers")
+    return Fourier(tuple(c))
+
+
+def samples(values) -> Height:
+    """Heights at M points theta_j = 2 pi j / M of the shape's parameter, trigonometrically interpolated.
+
+    M must be at least 3 and the samples must be resolved: their top third of Fourier modes
+    below 1e-9 of the largest (otherwise the data are ambiguous between the samples).
+    """
+    try:
+        v = np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"values must be real numbers; got {values!r}") from err
+    if v.ndim != 1 or v.size < 3:
+        raise ValueError(f"values must be a 1-d array of at least 3 heights; got shape {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise ValueError("values must be finite")
+    m = v.size
+    c = np.fft.rfft(v) / m
+    top = np.abs(c).max()
+    k = np.arange(c.size)
+    if top > 0 and np.abs(c[k >= m / 3]).max(initial=0.0) > 1e-9 * top:
+        raise ValueError(
+            f"the {m} samples do not resolve the contact-line data (their top third of Fourier modes "
+            "reaches {:.1e} of the largest): give more samples".format(np.abs(c[k >= m / 3]).max() / top)
+        )
+    coef = 2 * c
+    coef[0] = c[0]
+    if m % 2 == 0:
+        coef[-1] = c[-1]
+    return Fourier(tuple(coef))
 
 
 def quadrupole(h, alpha=0.0) -> Height:

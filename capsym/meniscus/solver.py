@@ -36,6 +36,7 @@ the energy, as an independent check.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -56,6 +57,8 @@ _EPS = np.finfo(float).eps
 MAX_NODES = 200_000
 #: nodes up to which the system is solved directly (LU), beyond by GMRES
 DIRECT = 2500
+#: nodes above which a solve warns that it will take a while
+SLOW = 50_000
 
 
 @dataclass(frozen=True)
@@ -372,6 +375,12 @@ def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
         raise ValueError(
             f"the solve needs {total} nodes, above the budget of {MAX_NODES} "
             "(loosen tol, or space the particles further apart)"
+        )
+    if total > SLOW and scale == 1.0:
+        warnings.warn(
+            f"the meniscus solve needs {total} nodes on its first pass (and about 1.5 times as many "
+            "on its check): expect minutes, not seconds",
+            stacklevel=3,
         )
     start = np.concatenate([[0], np.cumsum(sizes)])
     op = Operator(curves, start)
