@@ -306,7 +306,7 @@ def _plan(curves, tol):
     """Base nodes and clustering bumps per curve."""
     beta = (math.log(1 / tol) + 4) / (2 * math.pi)  # node spacing = gap / beta near an approach
     base, bumps = [], [[] for _ in curves]
-    for c in curves:
+    for k, c in enumerate(curves):
         n = c.shape.base_nodes
         if c.kind == "particle" and c.particle.height.bandwidth is not None:
             n = max(n, 4 * c.particle.height.bandwidth + 16)
@@ -314,14 +314,14 @@ def _plan(curves, tol):
             n = max(n, 64)
         base.append(n)
         for at, width in c.shape.corners():
-            bumps[curves.index(c)].append(Bump(at, width, 2 * beta * 4 * math.pi))
+            bumps[k].append(Bump(at, width, 8 * math.pi * beta))  # a quarter turn at spacing r_c / beta
     spacing = [2 * math.pi * c.shape.size / n for c, n in zip(curves, base, strict=True)]
     enclosing = next((k for k, c in enumerate(curves) if c.kind == "container"), None)
     near = approaches([c.shape for c in curves], within=beta * max(spacing), enclosing=enclosing)
     for a in near:
         for k, theta, curv in ((a.i, a.theta_i, a.curvature_i), (a.j, a.theta_j, a.curvature_j)):
-            if a.distance * 1.0 >= beta * spacing[k]:
-                continue
+            if a.distance >= beta * spacing[k]:
+                continue  # the uniform nodes already resolve this neighbour
             other = a.curvature_j if k == a.i else a.curvature_i
             sign_k = -1.0 if curves[k].kind == "container" else 1.0
             sign_o = -1.0 if curves[a.j if k == a.i else a.i].kind == "container" else 1.0
