@@ -50,7 +50,22 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
     )
 
 
+def _status(result) -> str:
+    """proved, or what keeps the result from being proved."""
+    if result.proved:
+        return "yes"
+    kinds = result.kinds
+    parts = [
+        f"{kinds[k]} {w}"
+        for k, w in (("computed by SymPy", "computed"), ("numeric spot check", "numeric"))
+        if k in kinds
+    ]
+    return "no: " + ", ".join(parts)
+
+
 def _check(args) -> int:
+    from collections import Counter
+
     session = _session(not args.no_cache)
     start = time.perf_counter()
     rows, failures = _derive_all(session, progress=not args.json)
@@ -60,19 +75,21 @@ def _check(args) -> int:
     else:
         header = ["result", "paper label", "verdict", "steps", "proved", "seconds"]
         body = [
-            [
-                r.key,
-                r.label or "-",
-                r.verdict.value,
-                str(len(r.steps)),
-                "yes" if r.proved else "numeric",
-                f"{s:.2f}",
-            ]
+            [r.key, r.label or "-", r.verdict.value, str(len(r.steps)), _status(r), f"{s:.2f}"]
             for r, s in rows
         ]
         print(_table(header, body))
+        kinds = Counter()
+        for r, _ in rows:
+            kinds.update(r.kinds)
         print(
-            f"\n{len(rows)} results derived, {len(failures)} failed, in {time.perf_counter() - start:.1f} s"
+            f"\n{len(rows)} results derived, {len(failures)} failed, "
+            f"{sum(r.proved for r, _ in rows)} proved, in {time.perf_counter() - start:.1f} s"
+        )
+        print("steps: " + ", ".join(f"{n} {k}" for k, n in kinds.most_common()))
+        print(
+            f"checks: {session.proofs} run now, {session.hits} from the cache, "
+            f"{session.repeats} repeated in this run"
         )
     for entry, message in failures:
         print(f"\nFAILED {entry.key}:\n{message}", file=sys.stderr)
@@ -89,6 +106,7 @@ def _summary(result, seconds: float) -> dict:
         "verdict": result.verdict.value,
         "steps": len(result.steps),
         "proved": result.proved,
+        "kinds": result.kinds,
         "checks": sorted({s.check.value for s in result.steps}),
         "seconds": round(seconds, 4),
     }

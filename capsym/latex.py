@@ -48,6 +48,7 @@ _CHECK_WORDS = {
     Check.INTEGRAL: "exact integral",
     Check.SERIES: "series",
     Check.NUMERIC: "numeric spot check (not a proof)",
+    Check.COMPUTED: "computed by SymPy (not a check)",
 }
 
 
@@ -89,9 +90,13 @@ def _result(result: Result) -> str:
     lines = [f"\\subsection*{{{_text(result.title)}}}", _provenance(result), ""]
     lines.append("\\begin{enumerate}")
     for step in result.steps:
-        how = _CHECK_WORDS[step.check] + (f", {step.detail}" if step.detail else "")
+        detail = step.detail if step.check is not Check.COMPUTED else ""
+        how = _CHECK_WORDS[step.check] + (f", {detail}" if detail else "")
         lines.append(f"\\item {_text(step.rule)} \\hfill[{_text(how)}]")
-        lines.append(f"\\[ {_math(step.lhs)} = {_math(step.rhs)} \\]")
+        if step.check is Check.COMPUTED:  # one expression: "x = x" would be vacuous
+            lines.append(f"\\[ {_math(step.rhs)} \\]")
+        else:
+            lines.append(f"\\[ {_math(step.lhs)} = {_math(step.rhs)} \\]")
     lines.append("\\end{enumerate}")
     lines.append(f"Result: \\[ {_relation(result)} \\]")
     if result.conditions:

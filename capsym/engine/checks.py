@@ -25,10 +25,12 @@ class Check(enum.Enum):
     INTEGRAL = "exact integral"
     SERIES = "series to stated order"
     NUMERIC = "numeric spot check"
+    COMPUTED = "computed by SymPy"
 
     @property
     def is_proof(self) -> bool:
-        """A numeric spot check is evidence, never a proof; a premise is assumed."""
+        """A numeric spot check is evidence, never a proof; a premise is assumed; a step
+        whose sides SymPy built identical (one computed from the other) checks nothing."""
         return self in (Check.IDENTITY, Check.INTEGRAL, Check.SERIES)
 
 
@@ -49,6 +51,10 @@ class Outcome:
 
 
 # -- symbolic zero -------------------------------------------------------------------------
+#
+# Every rewrite below is an equivalence under the symbols' assumptions (or, for the sum
+# rule, a sufficient condition), so a residual it reduces to 0 is zero; a residual none of
+# them reduces is not accepted.
 
 
 def _entries(expr: sp.Basic) -> list[sp.Expr]:
@@ -57,39 +63,121 @@ def _entries(expr: sp.Basic) -> list[sp.Expr]:
     return [expr]
 
 
+_LIMITED = (sp.Sum, sp.Product, sp.Integral)
+
+
+def _rename_bound(expr: sp.Basic) -> sp.Basic:
+    """Each bound variable of a sum, product or integral renamed to a fresh dummy with the
+    same assumptions (alpha-renaming), so no rewrite can confuse it with a free symbol of
+    the same name."""
+
+    def rename(e):
+        mapping, limits = {}, []
+        for lim in e.limits:
+            if not isinstance(lim[0], sp.Symbol):
+                return e
+            mapping[lim[0]] = sp.Dummy(lim[0].name, **lim[0].assumptions0)
+        variables = [lim[0] for lim in e.limits]
+        for k, lim in enumerate(e.limits):
+            # a bound may name the variables of the sums outside it (later limits) only
+            outer = {v: mapping[v] for v in variables[k + 1 :]}
+            limits.append((mapping[lim[0]], *(b.xreplace(outer) for b in lim[1:])))
+        return e.func(e.function.xreplace(mapping), *limits)
+
+    return expr.replace(lambda e: isinstance(e, _LIMITED), rename)
+
+
+def _nonfinite(expr: sp.Basic) -> bool:
+    """Whether nan, zoo or an infinity occurs outside the limits of a sum or integral."""
+    if expr in (sp.nan, sp.zoo, sp.oo, -sp.oo):
+        return True
+    if isinstance(expr, _LIMITED):
+        return _nonfinite(expr.function)  # a bound may be infinite
+    if isinstance(expr, sp.Order):
+        return False
+    return any(_nonfinite(a) for a in expr.args if isinstance(a, sp.Basic))
+
+
+def _doubles_safely(s: sp.Basic) -> bool:
+    """Whether ``x -> 2x`` is a valid change of variable for ``s``: every value y it may
+    take has y/2 among its values too (true for real, positive, ... symbols; false for an
+    integer, whose half need not be one)."""
+    return isinstance(s, sp.Symbol) and s.is_integer is not True
+
+
 def _double_angles(expr: sp.Expr) -> sp.Expr:
-    """Replace each angle x by 2x and expand: half angles become whole, which
-    ``expand_trig`` can reduce.  An identity in x holds iff it holds in 2x."""
-    angles = {s for f in expr.atoms(sp.sin, sp.cos, sp.tan) for s in f.free_symbols}
+    """Replace each free angle x by 2x and expand: half angles become whole, which
+    ``expand_trig`` can reduce.  An identity for all x holds iff it holds for all 2x, so only
+    symbols whose halves are admissible values are doubled (never an integer)."""
+    inside = {s for f in expr.atoms(sp.sin, sp.cos, sp.tan) for s in f.free_symbols}
+    angles = {s for s in inside & expr.free_symbols if _doubles_safely(s)}
+    if not angles:
+        return expr
     doubled = sp.expand(sp.expand_trig(expr.subs({s: 2 * s for s in angles}, simultaneous=True)))
     return sp.expand(doubled.subs({sp.sin(s) ** 2: 1 - sp.cos(s) ** 2 for s in angles}))
 
 
-def _series_terms_zero(expr: sp.Expr) -> bool:
-    """Sums over one index with one range vanish if, gathered into one sum, the summand
-    does, and so does what lies outside them (a sufficient condition)."""
-    sums = expr.atoms(sp.Sum)
-    if len({s.limits for s in sums}) != 1:
-        return False
-    inside, outside = sp.S.Zero, sp.S.Zero
+def _index_dummy(lower: sp.Expr, upper: sp.Expr) -> sp.Dummy:
+    """A summation index with only what its range implies: an integer when the lower bound
+    is one, nonnegative (positive) when the range is not reversed and starts there."""
+    facts = {}
+    if lower.is_integer and (upper.is_integer or upper is sp.oo):
+        facts["integer"] = True
+    forward = upper is sp.oo or (upper - lower + 1).is_nonnegative is True
+    if forward and lower.is_positive:
+        facts["positive"] = True
+    elif forward and lower.is_nonnegative:
+        facts["nonnegative"] = True
+    return sp.Dummy("i", **facts)
+
+
+def _sum_terms_zero(expr: sp.Expr) -> bool:
+    """A sufficient condition: sums over the same range, gathered into one sum, have a
+    zero summand, and what lies outside every sum is zero.
+
+    Only factors free of the summation index move inside a sum (the indices are dummies,
+    so a free symbol of the same name is never captured), and each index carries only the
+    assumptions its range implies.  Sums of a zero summand are zero as formal series.
+    """
+    dummies: dict[tuple, sp.Dummy] = {}
+    groups: dict[tuple, sp.Expr] = {}
+    outside = sp.S.Zero
     for term in sp.Add.make_args(sp.expand(expr)):
         factor, rest = term.as_independent(sp.Sum, as_Add=False)
-        if isinstance(rest, sp.Sum):
-            inside += factor * rest.function
-        elif rest == 1:
+        if rest == 1:
             outside += term
-        else:
+            continue
+        if not isinstance(rest, sp.Sum) or factor.has(sp.Sum):
             return False
-    return _zero(outside) and _zero(inside)
+        summand, key, mapping = rest.function, [], {}
+        for k in reversed(range(len(rest.limits))):  # outermost first: its bounds are free
+            var, *bounds = rest.limits[k]
+            if len(bounds) != 2:
+                return False
+            lower, upper = (b.xreplace(mapping) for b in bounds)
+            key.append((lower, upper))
+            index = dummies.setdefault(tuple(key), _index_dummy(lower, upper))
+            mapping[var] = index
+        summand = summand.xreplace(mapping)
+        groups[tuple(key)] = groups.get(tuple(key), sp.S.Zero) + factor * summand
+    return _zero(outside) and all(_zero(inside) for inside in groups.values())
 
 
 def _zero(expr: sp.Expr) -> bool:
-    """True if ``expr`` simplifies to zero; tries cheap rewrites before ``simplify``."""
+    """True if ``expr`` reduces to exactly zero by one of the equivalences below."""
     if expr == 0:
         return True
-    if expr.has(sp.Sum) and _series_terms_zero(expr):
+    if _nonfinite(expr):
+        return False
+    if expr.has(sp.Sum) and _sum_terms_zero(expr):
         return True
-    rewrites = (sp.expand, sp.cancel, lambda e: sp.expand(sp.expand_trig(e)), _double_angles, sp.trigsimp)
+    rewrites = (
+        sp.expand,
+        sp.cancel,
+        lambda e: sp.expand(sp.expand_trig(e)),
+        _double_angles,
+        sp.trigsimp,
+    )
     for rewrite in rewrites:
         if rewrite(expr) == 0:
             return True
@@ -104,8 +192,8 @@ def _zero(expr: sp.Expr) -> bool:
 
 
 def is_zero(expr: sp.Basic) -> bool:
-    """Whether every entry of ``expr`` is symbolically zero."""
-    return all(_zero(e) for e in _entries(expr))
+    """Whether every entry of ``expr`` is symbolically zero (finite, and reduced to 0)."""
+    return all(_zero(_rename_bound(sp.sympify(e))) for e in _entries(expr))
 
 
 def _difference(lhs: sp.Basic, rhs: sp.Basic) -> sp.Basic:
@@ -148,8 +236,15 @@ def _derivatives(expr: sp.Basic) -> sp.Basic:
     )
 
 
+def _finite(residual: sp.Basic, what: str) -> None:
+    for entry in _entries(residual):
+        if _nonfinite(entry):
+            raise CheckFailed(f"{what} is not finite (nan, zoo or an infinity)", entry)
+
+
 def _identity(lhs, rhs, **_):
     residual = _difference(_derivatives(lhs), _derivatives(rhs))
+    _finite(residual, "the residual")
     if not is_zero(residual):
         raise CheckFailed("the two sides are not identical", residual)
     return Outcome(Check.IDENTITY)
@@ -159,46 +254,85 @@ def _integral(lhs, rhs, **_):
     if not (lhs.has(sp.Integral) or rhs.has(sp.Integral)):
         raise CheckFailed("an integral check needs an Integral on one side")
     residual = _difference(exact_integrals(lhs), exact_integrals(rhs))
+    _finite(residual, "the evaluated residual")
     if not is_zero(residual):
         raise CheckFailed("the evaluated integral differs from the stated value", residual)
     return Outcome(Check.INTEGRAL)
 
 
-def _series(lhs, rhs, *, order, **_):
-    """``lhs - rhs = O(eps**n)`` for ``order = (eps, n)``."""
+def _series(lhs, rhs, *, order=None, **_):
+    """``lhs - rhs = O(eps**n)`` for ``order = (eps, n)``, ``eps -> 0+``."""
+    if order is None or len(order) != 2:
+        raise CheckFailed("a series check needs order=(symbol, n)")
     eps, n = order
+    if not isinstance(eps, sp.Symbol) or not (sp.sympify(n).is_integer and sp.sympify(n) >= 1):
+        raise CheckFailed(f"order=({eps}, {n}) needs a symbol and a positive integer")
     residual = _difference(_derivatives(lhs), _derivatives(rhs))
     for entry in _entries(residual):
         truncated = sp.series(entry, eps, 0, n).removeO()
-        if not _zero(truncated):
+        _finite(truncated, f"the series of the residual below order {eps}**{n}")
+        if not is_zero(truncated):
             raise CheckFailed(f"the sides differ below order {eps}**{n}", truncated)
     return Outcome(Check.SERIES, f"to $O({sp.latex(eps)}^{{{n}}})$")
 
 
-def _sample(symbol: sp.Symbol, rng: random.Random) -> mpmath.mpf:
-    """A random value consistent with the symbol's assumptions."""
-    x = mpmath.mpf(rng.uniform(0.3, 1.7))
+def _sample(symbol: sp.Symbol, rng: random.Random, point: int) -> sp.Expr:
+    """A random value consistent with the symbol's assumptions: complex unless it is real,
+    of its sign when it has one, an integer (of magnitude 2 to 6) when it is one.  Without
+    a sign, the first point is positive, the second negative, the others random."""
+    negative = bool(symbol.is_negative or symbol.is_nonpositive)
+    signed = negative or bool(symbol.is_positive or symbol.is_nonnegative)
+    free_sign = (1, -1)[point] if point < 2 else rng.choice((-1, 1))
+    sign = -1 if negative else 1 if signed else free_sign
     if symbol.is_integer:
-        return mpmath.mpf(rng.randint(2, 6))
-    if symbol.is_positive or symbol.is_nonnegative:
-        return x
-    return x if rng.random() < 0.5 else -x
+        return sp.Integer(sign * rng.randint(2, 6))
+    x = sp.Float(rng.uniform(0.3, 1.7), 50)
+    if signed or symbol.is_real:
+        return sign * x
+    return x * sp.exp(sp.I * sp.Float(rng.uniform(-3, 3), 50))
+
+
+def _magnitude(expr: sp.Basic, dps: int) -> mpmath.mpf:
+    """|expr| at ``dps`` digits; raises if it is not a finite number."""
+    value = sp.N(expr, dps)
+    try:
+        if not value.is_number or value.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+            raise ValueError
+        re_, im_ = (mpmath.mpf(str(sp.N(p, dps))) for p in value.as_real_imag())
+    except (TypeError, ValueError):
+        raise CheckFailed(f"not a finite number at the sample point: {value}", expr) from None
+    z = mpmath.mpc(re_, im_)
+    if not mpmath.isfinite(z):
+        raise CheckFailed(f"not a finite number at the sample point: {value}", expr)
+    return abs(z)
+
+
+_MIN_DPS = 20
 
 
 def _numeric(lhs, rhs, *, points=4, dps=40, seed=0, **_):
-    """Evaluate the residual at seeded random points at ``dps`` digits (never a proof)."""
+    """Evaluate the residual at seeded random points at ``dps`` digits (never a proof).
+
+    Each point must give finite sides and a residual below ``10**-(3 dps / 4)`` of the
+    larger side (below ``10**-15`` at the least ``dps`` of 20)."""
+    if int(points) < 2:
+        raise CheckFailed(f"a numeric check needs at least 2 points, not {points}")
+    if int(dps) < _MIN_DPS:
+        raise CheckFailed(f"a numeric check needs at least {_MIN_DPS} digits, not {dps}")
     residual = _difference(lhs, rhs)
     symbols = sorted(residual.free_symbols, key=sp.default_sort_key)
     rng = random.Random(seed)
-    tolerance = mpmath.mpf(10) ** (-(dps - 10))
-    with mpmath.workdps(dps):
-        for _ in range(points):
-            values = {s: _sample(s, rng) for s in symbols}
-            for entry, left in zip(_entries(residual), _entries(lhs), strict=True):
-                value = sp.N(entry.subs(values), dps)
-                scale = max(1, abs(complex(sp.N(left.subs(values), 15))))
-                if not value.is_number or abs(complex(value)) > tolerance * scale:
-                    raise CheckFailed(f"residual {value} at {values}", entry)
+    tolerance = mpmath.mpf(10) ** (-((3 * dps) // 4))
+    with mpmath.workdps(dps + 10):
+        for point in range(points):
+            values = {s: _sample(s, rng, point) for s in symbols}
+            sides = zip(_entries(residual), _entries(lhs), _entries(rhs), strict=True)
+            for entry, left, right in sides:
+                value = _magnitude(entry.subs(values), dps)
+                scale = max(_magnitude(left.subs(values), 15), _magnitude(right.subs(values), 15))
+                if value > tolerance * scale or (scale == 0 and value > tolerance):
+                    shown = {str(k): sp.N(v, 6) for k, v in values.items()}
+                    raise CheckFailed(f"residual of size {mpmath.nstr(value, 5)} at {shown}", entry)
     return Outcome(Check.NUMERIC, f"{points} seeded random points at {dps} digits")
 
 
@@ -212,7 +346,7 @@ _CHECKERS = {
 
 def run_check(check: Check, lhs: sp.Basic, rhs: sp.Basic, **options) -> Outcome:
     """Check ``lhs = rhs`` by the given method; raises :class:`CheckFailed` if it fails."""
-    if check is Check.PREMISE:
-        return Outcome(Check.PREMISE)
+    if check in (Check.PREMISE, Check.COMPUTED):
+        raise ValueError(f"{check.value!r} is recorded, not checked")
     lhs, rhs = (x if isinstance(x, sp.MatrixBase) else sp.sympify(x) for x in (lhs, rhs))
     return _CHECKERS[check](lhs, rhs, **options)

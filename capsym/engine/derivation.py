@@ -8,13 +8,15 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
-from capsym.engine.checks import Check, CheckFailed, is_zero
+from capsym.engine.checks import Check, CheckFailed, _entries, _nonfinite, is_zero
 from capsym.engine.results import Result, Step, Symbol, Verdict
 
 if TYPE_CHECKING:
     from capsym.engine.registry import Session
 
-__all__ = ["Derivation", "StepError", "VerdictError"]
+__all__ = ["COMPUTED_DETAIL", "Derivation", "StepError", "VerdictError"]
+
+COMPUTED_DETAIL = "the sides were identical as built: SymPy computed one from the other"
 
 
 class StepError(Exception):
@@ -74,11 +76,20 @@ class Derivation:
         """Check ``lhs = rhs`` by ``by`` and record it; returns ``rhs``.
 
         ``options`` go to the checker: ``order=(eps, n)`` for :attr:`Check.SERIES`,
-        ``points`` and ``dps`` for :attr:`Check.NUMERIC`.
+        ``points`` and ``dps`` for :attr:`Check.NUMERIC`.  Sides that are already the same
+        expression (SymPy computed one from the other) are recorded as
+        :attr:`Check.COMPUTED`, which is not a proof.
         """
-        if by is Check.PREMISE:
-            raise ValueError("use premise() for premises")
+        if by in (Check.PREMISE, Check.COMPUTED):
+            raise ValueError(f"a step cannot be taken by {by.value!r}")
         lhs, rhs = _sympify(lhs), _sympify(rhs)
+        if lhs == rhs:
+            # SymPy computed one side from the other before the step was taken: there is
+            # nothing left to check, and the record says so instead of calling it an identity
+            if any(_nonfinite(e) for e in _entries(lhs)):
+                raise StepError(self.key, rule, lhs, rhs, CheckFailed("the sides are not finite"))
+            self._steps.append(Step(lhs, rhs, rule, Check.COMPUTED, COMPUTED_DETAIL, label))
+            return rhs
         start = time.perf_counter()
         try:
             outcome, cached = self._session.check(by, lhs, rhs, options)

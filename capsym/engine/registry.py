@@ -1,15 +1,19 @@
 """The registry of derivations, and a session that derives them once each.
 
-A session memoises step checks on disk, keyed by the exact relation, the check and the
-SymPy version, so a repeated ``capsym check`` re-runs every derivation but skips
-re-proving relations it has proved before.  Any change to a step changes its key.
+A session memoises step checks on disk, keyed by the exact relation, the check, the SymPy
+version and a hash of the checker's own source, so a repeated ``capsym check`` re-runs
+every derivation but skips re-proving relations it has proved before.  Any change to a
+step, or to how steps are checked, changes its key.  A cache file that cannot be read as
+such is ignored, with one warning.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -77,12 +81,11 @@ class Session:
     def __init__(self, cache: Path | None = None):
         self._results: dict[str, Result] = {}
         self._cache_path = cache
-        self._cache: dict[str, list[str]] = {}
-        if cache is not None and cache.exists():
-            try:
-                self._cache = json.loads(cache.read_text())
-            except (OSError, ValueError):
-                self._cache = {}
+        self._cache: dict[str, list[str]] = _read_cache(cache, warn=True) if cache is not None else {}
+        self._on_disk = frozenset(self._cache)
+        self.hits = 0  # checks recalled from the cache file
+        self.repeats = 0  # checks recalled from earlier in this session
+        self.proofs = 0  # checks run
 
     def derive(self, key: str) -> Result:
         if key not in self._results:
@@ -104,8 +107,13 @@ class Session:
         digest = _digest(check, lhs, rhs, options)
         if digest in self._cache:
             kind, detail = self._cache[digest]
+            if digest in self._on_disk:
+                self.hits += 1
+            else:
+                self.repeats += 1
             return Outcome(Check(kind), detail), True
         outcome = run_check(check, lhs, rhs, **options)
+        self.proofs += 1
         self._cache[digest] = [outcome.check.value, outcome.detail]
         return outcome, False
 
@@ -119,18 +127,57 @@ class Session:
         if self._cache_path is None:
             return
         self._cache_path.parent.mkdir(parents=True, exist_ok=True)
-        try:  # merge: another session may have written checks meanwhile
-            on_disk = json.loads(self._cache_path.read_text())
-        except (OSError, ValueError):
-            on_disk = {}
+        on_disk = _read_cache(self._cache_path, warn=False)  # another session may have written
         tmp = self._cache_path.with_suffix(".tmp")
         tmp.write_text(json.dumps({**on_disk, **self._cache}, sort_keys=True))
         tmp.replace(self._cache_path)
+
+
+def _valid_entry(key, value) -> bool:
+    kinds = {c.value for c in Check}
+    return (
+        isinstance(key, str)
+        and isinstance(value, list)
+        and len(value) == 2
+        and value[0] in kinds
+        and isinstance(value[1], str)
+    )
+
+
+def _read_cache(path: Path, *, warn: bool) -> dict[str, list[str]]:
+    """The cache's entries; a file that is not a mapping of valid entries is ignored whole."""
+    if not path.exists():
+        return {}
+    try:
+        data = json.loads(path.read_text())
+        if not isinstance(data, dict) or not all(_valid_entry(k, v) for k, v in data.items()):
+            raise ValueError("not a mapping of checks")
+    except (OSError, ValueError) as why:
+        if warn:
+            warnings.warn(f"ignoring the check cache {path}: {why}", stacklevel=3)
+        return {}
+    return data
+
+
+@functools.cache
+def checker_hash() -> str:
+    """A hash of the source of the modules that decide whether a step checks."""
+    from capsym.engine import checks
+
+    return hashlib.sha256(Path(checks.__file__).read_bytes()).hexdigest()
 
 
 def _digest(check: Check, lhs, rhs, options: dict) -> str:
     from capsym import __version__
 
     opts = sorted((k, sp.srepr(v) if isinstance(v, sp.Basic) else repr(v)) for k, v in options.items())
-    text = "\n".join([check.value, sp.srepr(lhs), sp.srepr(rhs), repr(opts), sp.__version__, __version__])
-    return hashlib.sha256(text.encode()).hexdigest()
+    fields = [
+        check.value,
+        sp.srepr(lhs),
+        sp.srepr(rhs),
+        repr(opts),
+        sp.__version__,
+        __version__,
+        checker_hash(),
+    ]
+    return hashlib.sha256("\n".join(fields).encode()).hexdigest()

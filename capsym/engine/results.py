@@ -96,9 +96,23 @@ class Result:
         return sp.Eq(self.lhs, self.rhs, evaluate=False)
 
     @property
+    def kinds(self) -> dict[str, int]:
+        """How many steps are of each kind (premise, identity, ..., computed by SymPy)."""
+        counts = {c.value: 0 for c in Check}
+        for s in self.steps:
+            counts[s.check.value] += 1
+        return {k: n for k, n in counts.items() if n}
+
+    @property
     def proved(self) -> bool:
-        """True when no step rests on a numeric spot check alone."""
-        return all(s.check is not Check.NUMERIC for s in self.steps)
+        """True when every step is a premise or a proof: no numeric spot check, and no step
+        whose sides SymPy computed one from the other."""
+        return all(s.check is Check.PREMISE or s.check.is_proof for s in self.steps)
+
+    @property
+    def numeric_only(self) -> bool:
+        """True when some step rests on a numeric spot check alone."""
+        return any(s.check is Check.NUMERIC for s in self.steps)
 
     @property
     def printed_display(self) -> str | None:
