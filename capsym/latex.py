@@ -9,7 +9,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import sympy as sp
+from sympy.printing.latex import LatexPrinter
 
 from capsym.engine import Check, Result, Session, Verdict, entries
 from capsym.sections import PAPER
@@ -72,8 +72,67 @@ def _text(s: str) -> str:
     return "".join(p if p.startswith("$") else "".join(table.get(c, c) for c in p) for p in parts)
 
 
+_GREEK = (
+    "alpha beta gamma delta epsilon varepsilon zeta eta theta vartheta iota kappa lambda mu nu xi pi "
+    "rho sigma tau upsilon phi varphi chi psi omega Gamma Delta Theta Lambda Xi Pi Sigma Phi Psi Omega"
+).split()
+_ALIASES = {"eps": "epsilon"}
+# a symbol written in prose: a Greek name or one letter, with an optional tilde, subscript
+# and superscript (one letter alone is a word, not a symbol)
+_NAMES = "|".join(sorted(_GREEK + list(_ALIASES), key=len, reverse=True))
+_SYMBOL = re.compile(
+    r"(?<![\w\\.])(?P<base>" + _NAMES + r"|[A-Za-z])(?P<tilde>~)?"
+    r"(?P<sub>_(?:\{[^{}$]*\}|[A-Za-z0-9]+))?(?P<sup>\^(?:\{[^{}$]*\}|-?[A-Za-z0-9]+))?(?![\w{])"
+)
+
+
+def _symbol_tex(match: re.Match) -> str | None:
+    base, tilde, sub, sup = match.group("base", "tilde", "sub", "sup")
+    greek = _ALIASES.get(base, base)
+    if greek not in _GREEK and not (tilde or sub or sup):
+        return None
+    tex = f"\\{greek}" if greek in _GREEK else base
+    if tilde:
+        tex = f"\\tilde{{{tex}}}"
+    for mark, part in (("_", sub), ("^", sup)):
+        if part:
+            body = part[1:].strip("{}")
+            tex += f"{mark}{{{body}}}"
+    return f"${tex}$"
+
+
+def _prose(s: str) -> str:
+    """Escape prose for LaTeX, with the symbols it names (theta_0, vartheta, h~_1, r^-n)
+    typeset as mathematics; inline $...$ is kept."""
+    out = []
+    for part in re.split(r"(\$[^$]*\$)", s):
+        if part.startswith("$"):
+            out.append(part)
+            continue
+        pos = 0
+        for match in _SYMBOL.finditer(part):
+            tex = _symbol_tex(match)
+            if tex is None:
+                continue
+            out.append(_text(part[pos : match.start()]) + tex)
+            pos = match.end()
+        out.append(_text(part[pos:]))
+    return "".join(out)
+
+
+class _Printer(LatexPrinter):
+    """SymPy's printer, except that a symbol named in LaTeX (a backslash in its name, such
+    as ``\\int_I (\\nabla h_j)^2 \\, dA``) is printed as written, not split into a base,
+    subscripts and superscripts."""
+
+    def _print_Symbol(self, expr, style="plain"):
+        if "\\" in expr.name:
+            return "{" + expr.name + "}"
+        return super()._print_Symbol(expr, style=style)
+
+
 def _math(expr) -> str:
-    return sp.latex(expr)
+    return _Printer().doprint(expr)
 
 
 def _relation(result: Result) -> str:
@@ -87,12 +146,12 @@ def _provenance(result: Result) -> str:
 
 
 def _result(result: Result) -> str:
-    lines = [f"\\subsection*{{{_text(result.title)}}}", _provenance(result), ""]
+    lines = [f"\\subsection*{{{_prose(result.title)}}}", _provenance(result), ""]
     lines.append("\\begin{enumerate}")
     for step in result.steps:
         detail = step.detail if step.check is not Check.COMPUTED else ""
         how = _CHECK_WORDS[step.check] + (f", {detail}" if detail else "")
-        lines.append(f"\\item {_text(step.rule)} \\hfill[{_text(how)}]")
+        lines.append(f"\\item {_prose(step.rule)} \\hfill[{_text(how)}]")
         if step.check is Check.COMPUTED:  # one expression: "x = x" would be vacuous
             lines.append(f"\\[ {_math(step.rhs)} \\]")
         else:
@@ -100,12 +159,12 @@ def _result(result: Result) -> str:
     lines.append("\\end{enumerate}")
     lines.append(f"Result: \\[ {_relation(result)} \\]")
     if result.conditions:
-        lines.append("Valid for: " + "; ".join(_text(c) for c in result.conditions) + ".\n")
+        lines.append("Valid for: " + "; ".join(_prose(c) for c in result.conditions) + ".\n")
     if result.verdict is Verdict.NOT_PRINTED:
         lines.append("Not printed in the paper.\n")
     else:
         lines.append(f"Printed: \\[ {result.printed_display} \\]")
-        reason = f" {_text(result.reason)}" if result.reason else ""
+        reason = f" {_prose(result.reason)}" if result.reason else ""
         lines.append(f"Verdict: \\textbf{{{result.verdict.value}}}.{reason}\n")
     return "\n".join(lines)
 
@@ -126,8 +185,8 @@ def render(session: Session | None = None) -> dict[str, str]:
     rows = []
     for r in errata:
         rows.append(
-            f"\\paragraph{{{_text(r.title)}}} {_provenance(r)} Verdict: \\textbf{{{r.verdict.value}}}.\n"
-            f"Printed: \\[ {r.printed_display} \\]\nDerived: \\[ {_relation(r)} \\]\n{_text(r.reason)}\n"
+            f"\\paragraph{{{_prose(r.title)}}} {_provenance(r)} Verdict: \\textbf{{{r.verdict.value}}}.\n"
+            f"Printed: \\[ {r.printed_display} \\]\nDerived: \\[ {_relation(r)} \\]\n{_prose(r.reason)}\n"
         )
     files["errata.tex"] = "\\section{Errata}\n\n" + "\n".join(rows)
     inputs = "".join(f"\\input{{{slug}}}\n" for slug in slugs)

@@ -1,8 +1,8 @@
 """Independent numerical check of the review's sections "Isolated particles trapped on
 curved interfaces" (paper lines 254-338) and "Capillary curvature energy" (lines 537-553).
 
-Nothing here imports :mod:`capsym`; every number is rebuilt from the boundary-value
-problem with generic numerics (numpy/scipy only):
+Every number is rebuilt from the boundary-value problem with generic numerics (numpy and
+scipy only), and compared with what :mod:`capsym` computes (its energies and torque):
 
 * a 2-D Chebyshev(log r) x Fourier(phi) collocation solve of Laplace's equation on the
   annulus a < r < R (in s = log r the Laplacian is conformally h_ss + h_phiphi), cross-
@@ -57,6 +57,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.linalg import lu_factor, lu_solve, toeplitz
 
+from capsym.curvature import curvature_energy, curvature_torque
+from capsym.trapping import distortion_energy
+
 PI = math.pi
 
 
@@ -66,13 +69,24 @@ PI = math.pi
 
 
 def energy_claimed(a, hq, dc, alpha):
-    """Claim 1: pi hq^2 - pi hq dc a^2 cos 2alpha + pi dc^2 a^4 / 8."""
-    return PI * hq**2 - PI * hq * dc * a**2 * math.cos(2 * alpha) + PI * dc**2 * a**4 / 8
+    """Claim 1, as capsym computes it: the distortion energy pi hq^2 plus the pinned
+    closure's curvature energy, - pi hq dc a^2 cos 2alpha + pi dc^2 a^4 / 8."""
+    return float(distortion_energy(hq, 1.0) + curvature_energy(dc, a=a, h=hq, alpha=alpha))
 
 
 def energy_paper(a, hq, dc, alpha):
-    """Paper eq. (energy-23) (Delta E_0 = pi hq^2): pi hq^2 - (pi/2) hq dc a^2 cos 2alpha."""
-    return PI * hq**2 - 0.5 * PI * hq * dc * a**2 * math.cos(2 * alpha)
+    """Paper eq. (energy-23) (Delta E_0 = pi hq^2), as capsym evaluates the printed closure:
+    pi hq^2 - (pi/2) hq dc a^2 cos 2alpha."""
+    return float(distortion_energy(hq, 1.0) + curvature_energy(dc, a=a, h=hq, alpha=alpha, closure="paper"))
+
+
+@pytest.mark.parametrize("a,hq,dc,alpha", [(1.0, 1.0, 0.7, 0.3), (0.7, 0.3, 2.0, 2.0)])
+def test_capsym_outputs_are_the_claimed_closed_forms(a, hq, dc, alpha):
+    """The closed forms the solves below are compared with, written out once."""
+    claimed = PI * hq**2 - PI * hq * dc * a**2 * math.cos(2 * alpha) + PI * dc**2 * a**4 / 8
+    paper = PI * hq**2 - 0.5 * PI * hq * dc * a**2 * math.cos(2 * alpha)
+    assert energy_claimed(a, hq, dc, alpha) == pytest.approx(claimed, rel=1e-14)
+    assert energy_paper(a, hq, dc, alpha) == pytest.approx(paper, rel=1e-14)
 
 
 # ---------------------------------------------------------------------------------------
@@ -444,8 +458,8 @@ def test_contact_line_torque_equals_minus_dE_dalpha(alpha):
     hq, dc = 1e-3 * a, 1e-3 / a
     tz = contact_line_torque(a, R, hq, dc, alpha)
     md = minus_dE_dalpha(a, R, hq, dc, alpha)
-    claimed = -2 * PI * a**2 * hq * dc * math.sin(2 * alpha)
-    paper = -PI * a**2 * hq * dc * math.sin(2 * alpha)
+    claimed = float(curvature_torque(dc, a=a, h=hq, alpha=alpha))  # -2 pi a^2 hq dc sin 2alpha
+    paper = -PI * a**2 * hq * dc * math.sin(2 * alpha)  # the derivative of the printed energy
     assert tz / md == pytest.approx(1.0, abs=2e-5)
     assert tz / claimed == pytest.approx(1.0, abs=2e-5)
     assert md / claimed == pytest.approx(1.0, abs=3e-7)  # measured -6.1e-8

@@ -168,8 +168,13 @@ def test_analogy_table_is_derived_and_deterministic(session):
     )
     inside = rows[-1]
     assert inside[1] is None and is_zero(inside[3] - sp.pi * eps0 * qp**2)
-    assert S.analogy_table(session) == S.analogy_table(session)
     table = S.analogy_table(session)
+    lines = table.splitlines()[2:]
+    assert len(lines) == len(rows)
+    for line, row in zip(lines, rows, strict=True):  # each row in its place, in the derived order
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        assert cells[0] == row[0] and cells[2] == row[2] and cells[4] == row[4]
+        assert cells[1] == ("none" if row[1] is None else f"${sp.latex(row[1])}$".replace("|", r"\vert "))
     assert all(line.count("|") == 6 for line in table.splitlines())  # no stray bar splits a cell
     assert r"\end{tabular}" in S.analogy_table(session, fmt="latex")
     with pytest.raises(ValueError, match="fmt"):

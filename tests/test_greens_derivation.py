@@ -40,15 +40,13 @@ def test_the_printed_representation_turns_a_constant_height_negative(session):
     assert r.label == "bi-eq"
 
 
-def test_log_series_numerically():
-    t, x = 0.7, 1.1
-    closed = float(session_free_log(t, x))
-    series = mpmath.nsum(lambda k: t**k * mpmath.cos(k * x) / k, [1, mpmath.inf])
-    assert abs(closed - float(series)) < 1e-14
-
-
-def session_free_log(t, x):
-    return (-sp.log((1 - t) ** 2 + 4 * t * sp.sin(x / 2) ** 2) / 2).evalf(30)
+def test_log_series_numerically(session):
+    """The derived closed form of the logarithmic series against the series summed by mpmath."""
+    r = session.derive("greens.log_series")
+    for t, x in ((0.7, 1.1), (0.95, 0.05), (0.2, 3.0)):
+        closed = r.rhs.subs({g.t: t, g.x: x}).evalf(30)
+        series = mpmath.nsum(lambda k, t=t, x=x: t**k * mpmath.cos(k * x) / k, [1, mpmath.inf])
+        assert abs(float(closed) - float(series)) < 1e-14 * max(1.0, abs(float(series)))
 
 
 def test_generated_numpy_and_mpmath_agree():

@@ -1,5 +1,6 @@
 """Every result's printed form is the paper's own LaTeX, and every cited label exists."""
 
+import os
 import re
 from pathlib import Path
 
@@ -14,6 +15,8 @@ KEYS = [e.key for e in entries()]
 @pytest.fixture(scope="module")
 def paper():
     if not PAPER.exists():
+        if os.environ.get("CI", "").lower() in ("1", "true", "yes"):  # CI must check provenance
+            pytest.fail(f"the paper's source is not at {PAPER}; CI needs it")
         pytest.skip(f"the paper's source is not at {PAPER}")
     return PAPER.read_text()
 
@@ -44,7 +47,9 @@ def test_labels_and_sections_exist(session, paper, key):
 @pytest.mark.parametrize("key", KEYS)
 def test_verdict_has_its_evidence(session, key):
     r = session.derive(key)
-    assert r.proved or r.verdict is Verdict.NOT_PRINTED
+    # a printed comparison rests on steps that were checked or computed, never on a
+    # numeric spot check alone
+    assert not r.numeric_only or r.verdict is Verdict.NOT_PRINTED
     if r.verdict is Verdict.NOT_PRINTED:
         assert r.printed is None
     else:

@@ -446,7 +446,7 @@ def _expansion(d: Derivation) -> InnerExpansion:
     for k, (term, far) in enumerate(zip(solved.orders, solved.far_fields, strict=True)):
         d.step(laplacian_polar(term, r=rt, evaluate=False), 0, rule=f"h~_{k} is harmonic outside r~ = 1")
         d.step(term.subs(rt, 1), _DATA if k == 0 else 0, rule=f"h~_{k} on the contact line")
-        d.step(sp.limit(term - far, rt, sp.oo), 0, rule=f"h~_{k} tends to its matched far field")
+        d.step(sp.Limit(term - far, rt, sp.oo), 0, rule=f"h~_{k} tends to its matched far field")
         if solved.offsets[k] != 0:
             raise ValueError("a harmonic host leaves no constant mode to the particle")
     return solved

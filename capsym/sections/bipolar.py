@@ -245,7 +245,7 @@ def fourier(d: Derivation):
 @_bipolar("bipolar.mode_energy", title="Dirichlet energy of one Fourier mode between the contact lines")
 def mode_energy(d: Derivation):
     profile = (g * sp.sinh(m * (s + v)) + f * sp.sinh(m * (s - v))) / sp.sinh(2 * m * s)
-    d.step(sp.diff(profile, v, 2) - m**2 * profile, 0, rule="X(v) cos(m u) is harmonic: X'' = m^2 X")
+    d.step(sp.Derivative(profile, (v, 2)) - m**2 * profile, 0, rule="X(v) cos(m u) is harmonic: X'' = m^2 X")
     d.step(profile.subs(v, -s), f, rule="X(-s) = f_m on particle 1")
     d.step(profile.subs(v, s), g, rule="X(s) = g_m on particle 2")
     x_v = sp.diff(profile, v)
@@ -351,7 +351,7 @@ def mean_heights(d: Derivation):
     f0, g0 = sp.symbols("f_0 g_0", real=True)
     a0, b0 = sp.symbols("A_0 B_0", real=True)
     solution = a0 * v + b0
-    d.step(sp.diff(solution, v, 2), 0, rule="mode 0 of the strip: A_0 v + B_0 is harmonic")
+    d.step(sp.Derivative(solution, (v, 2)), 0, rule="mode 0 of the strip: A_0 v + B_0 is harmonic")
     slope = d.solve(
         sp.Eq(solution.subs(v, s) - solution.subs(v, -s), g0 - f0),
         a0,

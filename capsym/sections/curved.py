@@ -133,7 +133,7 @@ def disturbance(d: Derivation):
         h_qp * sp.cos(2 * (PHI - alpha)) + d.use("curved.vertical_shift").rhs,
         rule="host + eta meets the pinned contact line, shifted by omega_0",
     )
-    d.step(sp.limit(field, R, sp.oo), 0, rule="eta decays at infinity")
+    d.step(sp.Limit(field, R, sp.oo), 0, rule="eta decays at infinity")
     split = A**2 / R**2 * (h_qp * sp.cos(2 * (PHI - alpha)) - A**2 * dc0 / 4 * sp.cos(2 * PHI))
     field = d.step(
         field, split, rule="the particle-sourced part eta_qp and the induced (reflected) part eta_ind"
@@ -257,7 +257,7 @@ def fifth_term(d: Derivation):
     )
     pinned = pinned_disturbance()
     d.step(laplacian_polar(pinned, evaluate=False), 0, rule="closure: the disturbance on a < r < R, harmonic")
-    d.step(pinned.subs(R, R_out), 0, rule="closure: pinned to the host on the outer circle r = R")
+    d.step(sp.Subs(pinned, R, R_out), 0, rule="closure: pinned to the host on the outer circle r = R")
     d.step(pinned.subs(R, A), sp.expand((qp + induced).subs(R, A)), rule="closure: the same contact line")
     finite = sp.Integral(sp.expand(_dot(pinned, host) * R), (PHI, 0, 2 * sp.pi), (R, A, R_out))
     value = -sp.pi / 2 * dc0 * A**2 * h_qp * sp.cos(2 * alpha) + sp.pi * dc0**2 * A**4 / 8
@@ -364,7 +364,7 @@ def mean_curvature_energy(d: Derivation):
     )
     d.step(laplacian_polar(shift, evaluate=False), 0, rule="eta_0 is harmonic")
     d.step(shift.subs(R, A), w - host.subs(R, A), rule="eta_0 meets the contact line")
-    d.step(shift.subs(R, R_out), 0, rule="eta_0 vanishes on the outer circle")
+    d.step(sp.Subs(shift, R, R_out), 0, rule="eta_0 vanishes on the outer circle")
     outside = sp.Integral(
         (GAMMA * (_dot(host, shift) + _dot(shift, shift) / 2) + jump * shift) * R,
         (PHI, 0, 2 * sp.pi),
@@ -472,7 +472,7 @@ def fixed_volume_energy(d: Derivation):
         "circle, with Laplacian 2 (H - H_0) = 2 delta H",
     )
     d.step(laplacian_polar(eta, evaluate=False), 2 * dH, rule="eta has the uniform Laplacian 2 delta H")
-    d.step(eta.subs(R, outer), 0, rule="eta vanishes on the outer circle")
+    d.step(sp.Subs(eta, R, outer), 0, rule="eta vanishes on the outer circle")
     c_value = d.solve(sp.Eq(eta.subs(R, A), w), c, rule="eta meets the contact line at omega - a^2 H_0 / 2")
     host = H0 * R**2 / 2
     volume = sp.Integral(eta * R, (PHI, 0, 2 * sp.pi), (R, A, outer))

@@ -96,8 +96,8 @@ def grounded_potential(d: Derivation):
     ext, induced = _grounded_parts()
     d.step(laplacian_polar(ext, evaluate=False), 0, rule="the applied potential is harmonic")
     d.step(laplacian_polar(induced, evaluate=False), 0, rule="the induced potential is harmonic")
-    d.step(sp.limit(induced, R, sp.oo), 0, rule="the induced potential decays at infinity")
-    d.step((ext + induced).subs(R, A), 0, rule="the disk is grounded: psi(a) = 0")
+    d.step(sp.Limit(induced, R, sp.oo), 0, rule="the induced potential decays at infinity")
+    d.step(sp.Subs(ext + induced, R, A), 0, rule="the disk is grounded: psi(a) = 0")
     potential = ext + induced
     printed = psi0 * (R**2 - A**4 / R**2) * sp.cos(2 * PHI)
     return d.result(
@@ -420,7 +420,7 @@ def grounded_energy_decomposed(d: Derivation):
 def charged_potential(d: Derivation):
     inside, outside = _charged_parts()
     d.step(laplacian_polar(outside, evaluate=False), 0, rule="psi_outside is harmonic")
-    d.step(sp.limit(outside - external(), R, sp.oo), 0, rule="psi_outside - psi_ext decays at infinity")
+    d.step(sp.Limit(outside - external(), R, sp.oo), 0, rule="psi_outside - psi_ext decays at infinity")
     d.step(outside.subs(R, A), qp * sp.cos(2 * PHI), rule="the quadrupolar potential on the edge")
     d.step(outside.subs(R, A), inside.subs(R, A), rule="continuous at the edge (eq. eq-pot)")
     printed = qp * A**2 / R**2 * sp.cos(2 * PHI) + psi0 * (R**2 - A**4 / R**2) * sp.cos(2 * PHI)
@@ -439,7 +439,7 @@ def charged_potential(d: Derivation):
 def charged_inside(d: Derivation):
     inside, _ = _charged_parts()
     d.step(laplacian_polar(inside, evaluate=False), 0, rule="psi_inside is harmonic")
-    d.step(inside.subs(R, 0), 0, rule="and finite at the centre, so it is r^2 times the edge mode")
+    d.step(sp.Subs(inside, R, 0), 0, rule="and finite at the centre, so it is r^2 times the edge mode")
     return d.result(
         sp.Symbol(r"\psi^{inside}"),
         inside,

@@ -132,8 +132,8 @@ def annulus_green(d: Derivation):
             0,
             rule=f"the n-th radial solution that vanishes on {name} is harmonic with cos n theta",
         )
-    d.step(_inner(Rm), 0, rule="it vanishes on the post, L = R_m")
-    d.step(_outer(Rring), 0, rule="and the other on the ring, L = R_ring")
+    d.step(sp.Subs(_inner(L), L, Rm), 0, rule="it vanishes on the post, L = R_m")
+    d.step(sp.Subs(_outer(L), L, Rring), 0, rule="and the other on the ring, L = R_ring")
     d.step(
         L * (_inner(L) * sp.diff(_outer(L), L) - sp.diff(_inner(L), L) * _outer(L)),
         -2 * n * (_ratio**n - _ratio ** (-n)),

@@ -92,15 +92,15 @@ def bessel_host(d: Derivation):
     )
     d.premise(lc, sp.sqrt(GAMMA / drho_g), rule="the capillary length")
     field = _bessel(L / lc)
-    residual = (GAMMA * (sp.diff(field, L, 2) + sp.diff(field, L) / L) - dp - drho_g * field).subs(
-        GAMMA, drho_g * lc**2
-    )
+    residual = (
+        GAMMA * (sp.Derivative(field, (L, 2)) + sp.Derivative(field, L) / L) - dp - drho_g * field
+    ).subs(GAMMA, drho_g * lc**2)
     d.step(residual, 0, rule="A I0(L/l_c) + B K0(L/l_c) - dp/(drho g) solves it for every A and B")
     x = sp.Symbol("x", positive=True)
     wronskian = sp.besseli(0, x) * sp.diff(sp.besselk(0, x), x) - sp.diff(sp.besseli(0, x), x) * sp.besselk(
         0, x
     )
-    d.step(sp.diff(x * wronskian, x), 0, rule="Abel: x times the Wronskian of I0 and K0 is constant")
+    d.step(sp.Derivative(x * wronskian, x), 0, rule="Abel: x times the Wronskian of I0 and K0 is constant")
     d.step(
         sp.Limit(x * wronskian, x, 0),
         -1,

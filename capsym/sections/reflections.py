@@ -138,10 +138,10 @@ def reflected_field(d: Derivation):
     if solution.offset != 0:
         raise ValueError("the quadrupolar boundary data have no constant part")
     eta = solution.eta
-    laplacian = sp.diff(r1 * sp.diff(eta, r1), r1) / r1 + sp.diff(eta, phi1, 2) / r1**2
+    laplacian = sp.Derivative(r1 * sp.Derivative(eta, r1), r1) / r1 + sp.Derivative(eta, (phi1, 2)) / r1**2
     d.step(laplacian, 0, rule="eta_1 is harmonic: each mode of the boundary data continues as (a/r_1)^m")
     d.step((host + eta).subs(r1, A), data, rule="h_1 = host + eta_1 meets the pinned contact line at r_1 = a")
-    d.step(sp.limit(eta * r1, r1, sp.oo), 0, rule="eta_1 decays at infinity")
+    d.step(sp.Limit(eta * r1, r1, sp.oo), 0, rule="eta_1 decays at infinity")
     printed = h1 * A**2 / r1**2 * sp.cos(
         2 * (phi1 - alpha1)
     ) - 3 * h2 * A**2 / r12**4 * A**4 / r1**2 * sp.cos(2 * (phi1 + alpha2))
