@@ -50,9 +50,9 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
     )
 
 
-def _status(result) -> str:
+def _status(session, result) -> str:
     """proved, or what keeps the result from being proved."""
-    if result.proved:
+    if session.proved(result.key):
         return "yes"
     kinds = result.kinds
     parts = [
@@ -60,6 +60,10 @@ def _status(result) -> str:
         for k, w in (("computed by SymPy", "computed"), ("numeric spot check", "numeric"))
         if k in kinds
     ]
+    if result.tie not in ("step", "relation"):
+        parts.append("not a side of a checked step")
+    if any(not session.proved(k) for k in result.depends):
+        parts.append("uses an unproved result")
     return "no: " + ", ".join(parts)
 
 
@@ -71,20 +75,22 @@ def _check(args) -> int:
     rows, failures = _derive_all(session, progress=not args.json)
     session.save()
     if args.json:
-        print(json.dumps([_summary(r, s) for r, s in rows], indent=2))
+        print(json.dumps([_summary(session, r, s) for r, s in rows], indent=2))
     else:
         header = ["result", "paper label", "verdict", "steps", "proved", "seconds"]
         body = [
-            [r.key, r.label or "-", r.verdict.value, str(len(r.steps)), _status(r), f"{s:.2f}"]
+            [r.key, r.label or "-", r.verdict.value, str(len(r.steps)), _status(session, r), f"{s:.2f}"]
             for r, s in rows
         ]
         print(_table(header, body))
         kinds = Counter()
         for r, _ in rows:
             kinds.update(r.kinds)
+        untied = sum(r.tie not in ("step", "relation") for r, _ in rows)
         print(
             f"\n{len(rows)} results derived, {len(failures)} failed, "
-            f"{sum(r.proved for r, _ in rows)} proved, in {time.perf_counter() - start:.1f} s"
+            f"{sum(session.proved(r.key) for r, _ in rows)} proved, "
+            f"{untied} not a side of a checked step, in {time.perf_counter() - start:.1f} s"
         )
         print("steps: " + ", ".join(f"{n} {k}" for k, n in kinds.most_common()))
         print(
@@ -96,7 +102,7 @@ def _check(args) -> int:
     return 1 if failures else 0
 
 
-def _summary(result, seconds: float) -> dict:
+def _summary(session, result, seconds: float) -> dict:
     return {
         "key": result.key,
         "title": result.title,
@@ -105,8 +111,11 @@ def _summary(result, seconds: float) -> dict:
         "paper_label": result.label,
         "verdict": result.verdict.value,
         "steps": len(result.steps),
-        "proved": result.proved,
+        "proved": session.proved(result.key),
         "kinds": result.kinds,
+        "tie": result.tie,
+        "premises": [s.rule for s in result.steps if s.check.value == "premise"],
+        "uses": list(result.depends),
         "checks": sorted({s.check.value for s in result.steps}),
         "seconds": round(seconds, 4),
     }

@@ -17,6 +17,9 @@ def test_check_json_lists_every_result(capsys):
     assert by_key["planar.distortion_energy"]["paper_label"] == "p2"
     assert by_key["planar.wetted_area"]["verdict"] == "typo"
     assert all(r["steps"] > 0 for r in rows)
+    assert all(sum(r["kinds"].values()) == r["steps"] for r in rows)  # steps of each kind
+    assert all(r["proved"] is False for r in rows if "computed by SymPy" in r["kinds"])
+    assert any(r["proved"] for r in rows)
 
 
 def test_check_table_and_progress(capsys):

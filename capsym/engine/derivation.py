@@ -192,6 +192,7 @@ class Derivation:
             differs_by,
         )
         return Result(
+            tie=self._tie(lhs, rhs),
             key=self.key,
             title=self.title,
             section=self.section,
@@ -213,6 +214,26 @@ class Derivation:
             depends=tuple(dict.fromkeys(self._depends)),
             seconds=time.perf_counter() - self._start,
         )
+
+    def _tie(self, lhs, rhs) -> str | None:
+        """How the result rests on the steps: "step" if its right side is a side of a
+        checked step, "relation" if it expands to the last checked step's right side,
+        "premise" if it is a side of a premise only, else None."""
+        checked = [s for s in self._steps if s.check is not Check.PREMISE]
+        sides = {id(x) for s in checked for x in (s.lhs, s.rhs)}
+        if any(rhs == x for s in checked for x in (s.lhs, s.rhs)) or id(rhs) in sides:
+            return "step"
+        last = checked[-1].rhs if checked else None
+        if last is not None and isinstance(last, sp.MatrixBase) == isinstance(rhs, sp.MatrixBase):
+            # expanded only: simplify would cost more than the derivation for the many
+            # results that are not tied
+            if (not isinstance(rhs, sp.MatrixBase) or last.shape == rhs.shape) and _expands_to_zero(
+                rhs - last
+            ):
+                return "relation"
+        if any(rhs == x for s in self._steps for x in (s.lhs, s.rhs)):
+            return "premise"
+        return None
 
     def _check_verdict(self, rhs, printed, printed_tex, verdict, reason, convention, subs, differs_by):
         where = f"{self.key}: verdict {verdict.value!r}"
@@ -242,6 +263,11 @@ class Derivation:
             gap = _sub(rhs, subs) - mapped - (differs_by if differs_by is not None else 0)
             if not is_zero(gap):
                 raise VerdictError(f"{where}: the stated relation to print fails by {sp.simplify(gap)}")
+
+
+def _expands_to_zero(expr) -> bool:
+    entries = list(expr) if isinstance(expr, sp.MatrixBase) else [expr]
+    return all(sp.expand(e) == 0 for e in entries)
 
 
 def _sympify(x):

@@ -102,6 +102,13 @@ class Session:
             self._results[key] = result
         return self._results[key]
 
+    def proved(self, key: str) -> bool:
+        """Whether ``key`` is proved: every step a premise or a proof, the result a side of a
+        checked step (or equal to one by the identity checker), and every result it uses
+        proved in turn."""
+        r = self.derive(key)
+        return r.proved and r.tie in ("step", "relation") and all(self.proved(k) for k in r.depends)
+
     def check(self, check: Check, lhs, rhs, options: dict) -> tuple[Outcome, bool]:
         """Run (or recall) a check; returns the outcome and whether it came from the cache."""
         digest = _digest(check, lhs, rhs, options)

@@ -90,6 +90,7 @@ class Result:
     depends: tuple[str, ...] = ()
     seconds: float = 0.0
     subsection: str | None = None
+    tie: str | None = None  # how the result rests on its steps: "step", "relation", "premise"
 
     @property
     def relation(self) -> sp.Eq:
