@@ -67,6 +67,14 @@ def _status(session, result) -> str:
     return "no: " + ", ".join(parts)
 
 
+_READINGS = {
+    "agrees": "agree with the transcription",
+    "differs": "differ from it",
+    "unmatched": "name symbols the transcription lacks",
+    "unparsed": "could not be parsed",
+}
+
+
 def _check(args) -> int:
     from collections import Counter
 
@@ -93,6 +101,12 @@ def _check(args) -> int:
             f"{untied} not a side of a checked step, in {time.perf_counter() - start:.1f} s"
         )
         print("steps: " + ", ".join(f"{n} {k}" for k, n in kinds.most_common()))
+        readings = Counter(r.reading for r, _ in rows if r.reading)
+        print(
+            "printed forms read by the LaTeX parser: "
+            + ", ".join(f"{readings[k]} {w}" for k, w in _READINGS.items())
+            + f"; {sum(r.printed_is_derived for r, _ in rows)} transcriptions are the derived expression itself"
+        )
         print(
             f"checks: {session.proofs} run now, {session.hits} from the cache, "
             f"{session.repeats} repeated in this run"
@@ -114,6 +128,10 @@ def _summary(session, result, seconds: float) -> dict:
         "proved": session.proved(result.key),
         "kinds": result.kinds,
         "tie": result.tie,
+        "printed_reading": None
+        if result.reading is None
+        else {"status": result.reading, "detail": result.reading_detail},
+        "printed_is_derived": result.printed_is_derived,
         "premises": [s.rule for s in result.steps if s.check.value == "premise"],
         "uses": list(result.depends),
         "checks": sorted({s.check.value for s in result.steps}),

@@ -68,19 +68,27 @@ PI = math.pi
 # ---------------------------------------------------------------------------------------
 
 
+def _magnitude(dc, alpha):
+    """capsym takes the deviatoric curvature as a magnitude: a negative dc is the saddle
+    turned by a right angle."""
+    return (dc, alpha) if dc >= 0 else (-dc, alpha + PI / 2)
+
+
 def energy_claimed(a, hq, dc, alpha):
     """Claim 1, as capsym computes it: the distortion energy pi hq^2 plus the pinned
     closure's curvature energy, - pi hq dc a^2 cos 2alpha + pi dc^2 a^4 / 8."""
+    dc, alpha = _magnitude(dc, alpha)
     return float(distortion_energy(hq, 1.0) + curvature_energy(dc, a=a, h=hq, alpha=alpha))
 
 
 def energy_paper(a, hq, dc, alpha):
     """Paper eq. (energy-23) (Delta E_0 = pi hq^2), as capsym evaluates the printed closure:
     pi hq^2 - (pi/2) hq dc a^2 cos 2alpha."""
+    dc, alpha = _magnitude(dc, alpha)
     return float(distortion_energy(hq, 1.0) + curvature_energy(dc, a=a, h=hq, alpha=alpha, closure="paper"))
 
 
-@pytest.mark.parametrize("a,hq,dc,alpha", [(1.0, 1.0, 0.7, 0.3), (0.7, 0.3, 2.0, 2.0)])
+@pytest.mark.parametrize("a,hq,dc,alpha", [(1.0, 1.0, 0.7, 0.3), (0.7, 0.3, 2.0, 2.0), (1.0, 0.4, -1.3, 1.1)])
 def test_capsym_outputs_are_the_claimed_closed_forms(a, hq, dc, alpha):
     """The closed forms the solves below are compared with, written out once."""
     claimed = PI * hq**2 - PI * hq * dc * a**2 * math.cos(2 * alpha) + PI * dc**2 * a**4 / 8

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import sympy as sp
 
 from capsym.engine.checks import Check, CheckFailed, _entries, _nonfinite, is_zero
+from capsym.engine.printed import read_printed
 from capsym.engine.results import Result, Step, Symbol, Verdict
 
 if TYPE_CHECKING:
@@ -191,8 +192,14 @@ class Derivation:
             dict(agrees_when or {}),
             differs_by,
         )
+        reading = self._read_printed(printed_tex, printed)
         return Result(
             tie=self._tie(lhs, rhs),
+            reading=reading.status if reading else None,
+            reading_detail=reading.detail if reading else "",
+            printed_is_derived=printed is not None
+            and not getattr(printed, "is_Atom", False)
+            and (printed is rhs or printed is compared),
             key=self.key,
             title=self.title,
             section=self.section,
@@ -214,6 +221,20 @@ class Derivation:
             depends=tuple(dict.fromkeys(self._depends)),
             seconds=time.perf_counter() - self._start,
         )
+
+    def _read_printed(self, printed_tex, printed):
+        """The paper's LaTeX parsed and compared with the transcription (None if not printed)."""
+        if printed is None or printed_tex is None:
+            return None
+
+        def same(parsed, transcribed) -> bool:
+            try:
+                self._session.check(Check.IDENTITY, parsed, transcribed, {})
+            except CheckFailed:
+                return False
+            return True
+
+        return read_printed(printed_tex, printed, same)
 
     def _tie(self, lhs, rhs) -> str | None:
         """How the result rests on the steps: "step" if its right side is a side of a

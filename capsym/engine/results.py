@@ -91,6 +91,9 @@ class Result:
     seconds: float = 0.0
     subsection: str | None = None
     tie: str | None = None  # how the result rests on its steps: "step", "relation", "premise"
+    reading: str | None = None  # the printed LaTeX parsed: "agrees", "differs", "unmatched", "unparsed"
+    reading_detail: str = ""
+    printed_is_derived: bool = False  # the transcription is the derived expression object itself
 
     @property
     def relation(self) -> sp.Eq:
