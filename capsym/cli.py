@@ -109,7 +109,8 @@ def _check(args) -> int:
         )
         print(
             f"checks: {session.proofs} run now, {session.hits} from the cache, "
-            f"{session.repeats} repeated in this run"
+            f"{session.repeats} repeated in this run; {session.recalled} results recalled "
+            "unchanged from the results cache"
         )
     for entry, message in failures:
         print(f"\nFAILED {entry.key}:\n{message}", file=sys.stderr)

@@ -149,7 +149,9 @@ def test_check_cache_skips_reproving_but_not_rederiving(tmp_path):
     first = Session(path)
     first.derive("planar.wetted_area")
     first.save()
+    path.with_name("results.pickle").unlink()  # re-derive, with the checks cached
     second = Session(path)
     result = second.derive("planar.wetted_area")
-    assert all(s.cached for s in result.steps if s.check is not Check.PREMISE)
+    assert second.recalled == 0
+    assert all(s.cached for s in result.steps if s.check not in (Check.PREMISE, Check.COMPUTED))
     assert len(result.steps) == len(first.derive("planar.wetted_area").steps)

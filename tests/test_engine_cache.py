@@ -63,3 +63,39 @@ def test_checker_hash_follows_the_checks_source():
 
     registry.checker_hash.cache_clear()
     assert registry.checker_hash() == hashlib.sha256(Path(checks.__file__).read_bytes()).hexdigest()
+
+
+def test_results_are_recalled_only_while_their_sources_are_unchanged(tmp_path, monkeypatch):
+    path = tmp_path / "checks.json"
+    first = Session(path)
+    derived = first.derive("planar.distortion_energy")
+    first.save()
+    second = Session(path)
+    recalled = second.derive("planar.distortion_energy")
+    assert second.recalled == 1 and recalled.rhs == derived.rhs and recalled.steps == derived.steps
+    monkeypatch.setattr(registry, "_source_key", lambda module: "the section was edited")
+    third = Session(path)
+    third.derive("planar.distortion_energy")
+    assert third.recalled == 0  # re-derived
+    assert Session(None).derive("planar.distortion_energy") is not None  # --no-cache derives
+
+
+def test_a_corrupt_results_cache_is_ignored_with_one_warning(tmp_path):
+    path = tmp_path / "checks.json"
+    path.with_name("results.pickle").write_bytes(b"not a pickle")
+    with pytest.warns(UserWarning, match="ignoring the results cache") as caught:
+        session = Session(path)
+    assert len(caught) == 1
+    session.derive("planar.distortion_energy")
+    assert session.recalled == 0
+    session.save()
+    assert Session(path).derive("planar.distortion_energy") is not None
+
+
+def test_the_source_key_covers_the_modules_a_section_imports():
+    key = registry._source_key("capsym.sections.planar")
+    imported = registry._imports(
+        registry.Path(registry.__file__).resolve().parents[1] / "sections" / "planar.py"
+    )
+    assert any(p.name == "_common.py" for p in imported)
+    assert key != registry._source_key("capsym.sections.curved")

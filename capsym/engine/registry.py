@@ -13,6 +13,7 @@ import functools
 import hashlib
 import json
 import os
+import pickle
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -76,12 +77,20 @@ def default_cache_path() -> Path:
 
 
 class Session:
-    """Derives results on demand, each once, with an optional on-disk check cache."""
+    """Derives results on demand, each once, with an optional on-disk check cache.
+
+    With a cache, derived results are kept too (``results.pickle`` beside the checks), each
+    keyed by the source of its module and of every capsym module that one imports, the
+    engine's source and the versions; a result is recalled only if its key and those of
+    every result it uses still hold, so a warm ``capsym check`` re-derives only what changed.
+    """
 
     def __init__(self, cache: Path | None = None):
         self._results: dict[str, Result] = {}
         self._cache_path = cache
         self._cache: dict[str, list[str]] = _read_cache(cache, warn=True) if cache is not None else {}
+        self._stored: dict[str, tuple[str, Result]] = _read_results(cache) if cache is not None else {}
+        self.recalled = 0  # results recalled from the results cache
         self._on_disk = frozenset(self._cache)
         self.hits = 0  # checks recalled from the cache file
         self.repeats = 0  # checks recalled from earlier in this session
@@ -93,6 +102,11 @@ class Session:
             if key not in registry:
                 raise KeyError(f"no result registered as {key!r}")
             e = registry[key]
+            stored = self._recall(key, e)
+            if stored is not None:
+                self._results[key] = stored
+                self.recalled += 1
+                return stored
             d = Derivation(
                 e.key, title=e.title, section=e.section, subsection=e.subsection, label=e.label, session=self
             )
@@ -101,6 +115,17 @@ class Session:
                 raise ValueError(f"derivation {key!r} returned result {result.key!r}")
             self._results[key] = result
         return self._results[key]
+
+    def _recall(self, key: str, entry: Entry) -> Result | None:
+        """The stored result of ``key`` if its sources and those of what it uses are unchanged."""
+        if key not in self._stored or self._stored[key][0] != _source_key(entry.func.__module__):
+            return None
+        result = self._stored[key][1]
+        registry = {e.key: e for e in entries()}
+        for dep in result.depends:  # each used result must still hold, and is recalled with it
+            if dep not in registry or (dep not in self._results and self._recall(dep, registry[dep]) is None):
+                return None
+        return result
 
     def proved(self, key: str) -> bool:
         """Whether ``key`` is proved: every step a premise or a proof, the result a side of a
@@ -138,6 +163,84 @@ class Session:
         tmp = self._cache_path.with_suffix(".tmp")
         tmp.write_text(json.dumps({**on_disk, **self._cache}, sort_keys=True))
         tmp.replace(self._cache_path)
+        registry = {e.key: e for e in entries()}
+        stored = {
+            k: (_source_key(registry[k].func.__module__), r)
+            for k, r in self._results.items()
+            if k in registry
+        }
+        path = _results_path(self._cache_path)
+        tmp = path.with_suffix(".tmp")
+        with tmp.open("wb") as f:
+            pickle.dump({**self._stored, **stored}, f, protocol=pickle.HIGHEST_PROTOCOL)
+        tmp.replace(path)
+
+
+def _results_path(cache: Path) -> Path:
+    return cache.with_name("results.pickle")
+
+
+def _read_results(cache: Path) -> dict[str, tuple[str, Result]]:
+    """The stored results; a file that cannot be read as such is ignored (with a warning)."""
+    path = _results_path(cache)
+    if not path.exists():
+        return {}
+    try:
+        with path.open("rb") as f:
+            data = pickle.load(f)  # the user's own cache directory, written by save()
+        if not isinstance(data, dict) or not all(
+            isinstance(v, tuple) and len(v) == 2 and isinstance(v[1], Result) for v in data.values()
+        ):
+            raise ValueError("not a mapping of results")
+    except Exception as why:  # unpickling raises many kinds; each means "unusable"
+        warnings.warn(f"ignoring the results cache {path}: {why}", stacklevel=3)
+        return {}
+    return data
+
+
+def _imports(path: Path) -> set[Path]:
+    """The capsym modules a source file imports (absolute ``capsym...`` imports)."""
+    import ast
+
+    root = Path(__file__).resolve().parents[1]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        names = []
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        for name in names:
+            if name == "capsym" or name.startswith("capsym."):
+                parts = name.split(".")[1:]
+                for candidate in (
+                    root.joinpath(*parts).with_suffix(".py"),
+                    root.joinpath(*parts, "__init__.py"),
+                ):
+                    if candidate.exists():
+                        found.add(candidate)
+    return found
+
+
+@functools.cache
+def _source_key(module: str) -> str:
+    """A hash of a module's source, of every capsym module it imports (transitively), of the
+    engine's source and of the versions."""
+    from capsym import __version__
+
+    root = Path(__file__).resolve().parents[1]
+    start = root.joinpath(*module.split(".")[1:]).with_suffix(".py")
+    seen, todo = set(), [start, *Path(__file__).resolve().parent.glob("*.py")]
+    while todo:
+        path = todo.pop()
+        if path in seen or not path.exists():
+            continue
+        seen.add(path)
+        todo.extend(_imports(path))
+    digest = hashlib.sha256(f"{sp.__version__}\n{__version__}".encode())
+    for path in sorted(seen):
+        digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
 
 
 def _valid_entry(key, value) -> bool:
