@@ -145,7 +145,24 @@ def _provenance(result: Result) -> str:
     return f"Result \\texttt{{{_text(result.key)}}}{where}{label}."
 
 
-def _result(result: Result) -> str:
+def _standing(result: Result, proved: bool) -> str:
+    """What the result rests on: the kinds of its steps, and whether it is proved."""
+    kinds = ", ".join(f"{n} {_CHECK_WORDS[Check(k)].split(' (')[0]}" for k, n in result.kinds.items())
+    if proved:
+        return f"Steps: {kinds}. Proved.\n"
+    why = []
+    if Check.COMPUTED.value in result.kinds:
+        why.append("some steps were computed by SymPy, not checked")
+    if Check.NUMERIC.value in result.kinds:
+        why.append("some rest on numeric evidence")
+    if result.tie not in ("step", "relation"):
+        why.append("the result is not a side of a checked step")
+    if not why:
+        why.append("it uses a result that is not proved")
+    return f"Steps: {kinds}. Not proved: " + "; ".join(why) + ".\n"
+
+
+def _result(result: Result, proved: bool) -> str:
     lines = [f"\\subsection*{{{_prose(result.title)}}}", _provenance(result), ""]
     lines.append("\\begin{enumerate}")
     for step in result.steps:
@@ -158,6 +175,7 @@ def _result(result: Result) -> str:
             lines.append(f"\\[ {_math(step.lhs)} = {_math(step.rhs)} \\]")
     lines.append("\\end{enumerate}")
     lines.append(f"Result: \\[ {_relation(result)} \\]")
+    lines.append(_standing(result, proved))
     if result.conditions:
         lines.append("Valid for: " + "; ".join(_prose(c) for c in result.conditions) + ".\n")
     if result.verdict is Verdict.NOT_PRINTED:
@@ -179,7 +197,7 @@ def render(session: Session | None = None) -> dict[str, str]:
         raise ValueError(f"results name sections the paper does not have: {sorted(unknown)}")
     slugs = [slug for slug, title in PAPER.items() if any(r.section == title for r in results)]
     for slug in slugs:
-        body = [_result(r) for r in results if r.section == PAPER[slug]]
+        body = [_result(r, session.proved(r.key)) for r in results if r.section == PAPER[slug]]
         files[f"{slug}.tex"] = f"\\section{{{_text(PAPER[slug])}}}\n\n" + "\n".join(body)
     errata = [r for r in results if r.verdict.is_erratum]
     rows = []
