@@ -18,6 +18,7 @@ n, m = sp.symbols("n m", integer=True)
 k = sp.Symbol("k", integer=True, nonnegative=True)
 kp = sp.Symbol("k", integer=True, positive=True)
 N = sp.Symbol("N", integer=True, positive=True)
+ip = sp.Symbol("i", integer=True, positive=True)
 x, y = sp.symbols("x y", real=True)
 p, q = sp.symbols("p q", positive=True)
 z, w = sp.symbols("z w")  # complex: no assumptions
@@ -59,6 +60,10 @@ FALSE = [
     ("x Int(x) = Int(x^2)", x * sp.Integral(x, (x, 0, 1)), sp.Integral(x**2, (x, 0, 1)), INT, {}),
     ("n Prod(n) = Prod(n^2)", n * sp.Product(n, (n, 1, 3)), sp.Product(n**2, (n, 1, 3)), ID, {}),
     ("Sum(n) - Sum(m) with m free", sp.Sum(n, (n, 1, N)) - N * (N + 1) / 2 + n, n * 0 + m, ID, {}),
+    # a bound variable declared with what its range does not give (SymPy used it at once)
+    ("Sum(|i| - i) = 0, i declared positive", sp.Sum(sp.Abs(ip) - ip, (ip, -3, 3)), 0, ID, {}),
+    ("Int(|j| - j) = 0, j declared positive", sp.Integral(sp.Abs(p) - p, (p, -1, 1)), 0, INT, {}),
+    ("Prod(|i|/i) = 1, i declared positive", sp.Product(sp.Abs(ip) / ip, (ip, -3, -1)), 1, ID, {}),
     # sums off by one
     ("Sum_1^N n = N(N-1)/2", sp.Sum(n, (n, 1, N)), N * (N - 1) / 2, ID, {}),
     ("Sum_0^N 1 = N", sp.Sum(1, (n, 0, N)), N, ID, {}),

@@ -14,7 +14,7 @@ import mpmath
 import sympy as sp
 from sympy.simplify.fu import TR8
 
-__all__ = ["Check", "CheckFailed", "Outcome", "exact_integrals", "is_zero", "run_check"]
+__all__ = ["Check", "CheckFailed", "Outcome", "bound_violations", "exact_integrals", "is_zero", "run_check"]
 
 
 class Check(enum.Enum):
@@ -66,22 +66,63 @@ def _entries(expr: sp.Basic) -> list[sp.Expr]:
 _LIMITED = (sp.Sum, sp.Product, sp.Integral)
 
 
+def _bound_dummy(e: sp.Basic, lim: tuple) -> sp.Dummy:
+    """A fresh variable for a limit of ``e`` with only what its range implies: a declared
+    assumption of the bound variable (say positive) need not hold over the range summed or
+    integrated, and a rewrite that used it would be unsound."""
+    var, *bounds = lim
+    if len(bounds) != 2:  # an indefinite integral: the variable keeps its own assumptions
+        return sp.Dummy(var.name, **var.assumptions0)
+    lower, upper = bounds
+    if isinstance(e, sp.Integral):
+        facts = _sign_facts(lower, upper)
+        if lower.is_extended_real and upper.is_extended_real:
+            facts["real"] = True
+        return sp.Dummy(var.name, **facts)
+    return _index_dummy(lower, upper)
+
+
+_FACTS = ("integer", "positive", "nonnegative", "negative", "nonpositive", "real", "even", "odd", "prime")
+
+
+def bound_violations(expr: sp.Basic) -> list[str]:
+    """Bound variables declared with an assumption their range does not imply (say a
+    positive index summed from -3): SymPy may already have used it when the expression was
+    built, which no later renaming undoes.  For an integral, positive on a range that
+    starts at 0 is allowed (an end point has measure zero)."""
+    found = []
+    for e in _entries(expr):
+        for node in sp.preorder_traversal(e):
+            if not isinstance(node, _LIMITED):
+                continue
+            for lim in node.limits:
+                if not isinstance(lim[0], sp.Symbol) or len(lim) != 3:
+                    continue
+                implied = _bound_dummy(node, lim)
+                for fact in _FACTS:
+                    if lim[0].assumptions0.get(fact) and not getattr(implied, f"is_{fact}"):
+                        if isinstance(node, sp.Integral) and fact == "positive" and implied.is_nonnegative:
+                            continue
+                        found.append(f"{lim[0]} is declared {fact} but ranges over [{lim[1]}, {lim[2]}]")
+    return found
+
+
 def _rename_bound(expr: sp.Basic) -> sp.Basic:
     """Each bound variable of a sum, product or integral renamed to a fresh dummy with the
-    same assumptions (alpha-renaming), so no rewrite can confuse it with a free symbol of
-    the same name."""
+    assumptions its range implies, so no rewrite can confuse it with a free symbol of the
+    same name or use an assumption the range does not support."""
 
     def rename(e):
         mapping, limits = {}, []
-        for lim in e.limits:
-            if not isinstance(lim[0], sp.Symbol):
-                return e
-            mapping[lim[0]] = sp.Dummy(lim[0].name, **lim[0].assumptions0)
         variables = [lim[0] for lim in e.limits]
+        if not all(isinstance(v, sp.Symbol) for v in variables):
+            return e
         for k, lim in enumerate(e.limits):
             # a bound may name the variables of the sums outside it (later limits) only
-            outer = {v: mapping[v] for v in variables[k + 1 :]}
-            limits.append((mapping[lim[0]], *(b.xreplace(outer) for b in lim[1:])))
+            outer = {v: mapping.get(v, v) for v in variables[k + 1 :]}
+            bounds = tuple(b.xreplace(outer) for b in lim[1:])
+            mapping[lim[0]] = _bound_dummy(e, (lim[0], *bounds))
+            limits.append((mapping[lim[0]], *bounds))
         return e.func(e.function.xreplace(mapping), *limits)
 
     return expr.replace(lambda e: isinstance(e, _LIMITED), rename)
@@ -117,17 +158,31 @@ def _double_angles(expr: sp.Expr) -> sp.Expr:
     return sp.expand(doubled.subs({sp.sin(s) ** 2: 1 - sp.cos(s) ** 2 for s in angles}))
 
 
+def _sign_facts(lower: sp.Expr, upper: sp.Expr) -> dict[str, bool]:
+    """The sign of every point between two bounds (in either order): that of both bounds
+    when they share it.  A reversed sum (Karr's convention) runs over the points strictly
+    between its bounds, which share it too."""
+
+    def both(fact: str) -> bool:
+        return all(
+            getattr(b, f"is_{fact}")
+            or (b is sp.oo and fact in ("positive", "nonnegative"))
+            or (b is -sp.oo and fact in ("negative", "nonpositive"))
+            for b in (lower, upper)
+        )
+
+    for fact in ("positive", "nonnegative", "negative", "nonpositive"):
+        if both(fact):
+            return {fact: True}
+    return {}
+
+
 def _index_dummy(lower: sp.Expr, upper: sp.Expr) -> sp.Dummy:
     """A summation index with only what its range implies: an integer when the lower bound
-    is one, nonnegative (positive) when the range is not reversed and starts there."""
-    facts = {}
+    is one (the index steps by 1 from it), and the sign both bounds share."""
+    facts = _sign_facts(lower, upper)
     if lower.is_integer and (upper.is_integer or upper is sp.oo):
         facts["integer"] = True
-    forward = upper is sp.oo or (upper - lower + 1).is_nonnegative is True
-    if forward and lower.is_positive:
-        facts["positive"] = True
-    elif forward and lower.is_nonnegative:
-        facts["nonnegative"] = True
     return sp.Dummy("i", **facts)
 
 
@@ -210,6 +265,7 @@ def _difference(lhs: sp.Basic, rhs: sp.Basic) -> sp.Basic:
 def _integrate_one(integral: sp.Integral) -> sp.Expr:
     # Products of trigonometric functions of symbolic integer multiples of an angle defeat
     # SymPy's integrator; product-to-sum first turns them into single cosines and sines.
+    integral = _rename_bound(integral)  # the variables carry what their ranges imply
     integrand = TR8(sp.expand(integral.function))
     result = sp.integrate(sp.expand(integrand), *integral.limits)
     if result.has(sp.Integral):
@@ -349,4 +405,9 @@ def run_check(check: Check, lhs: sp.Basic, rhs: sp.Basic, **options) -> Outcome:
     if check in (Check.PREMISE, Check.COMPUTED):
         raise ValueError(f"{check.value!r} is recorded, not checked")
     lhs, rhs = (x if isinstance(x, sp.MatrixBase) else sp.sympify(x) for x in (lhs, rhs))
+    violations = bound_violations(lhs) + bound_violations(rhs)
+    if violations:
+        raise CheckFailed(
+            "a bound variable's assumptions do not hold over its range: " + "; ".join(violations)
+        )
     return _CHECKERS[check](lhs, rhs, **options)

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
-from capsym.engine.checks import Check, CheckFailed, _entries, _nonfinite, is_zero
+from capsym.engine.checks import Check, CheckFailed, _entries, _nonfinite, bound_violations, is_zero
 from capsym.engine.printed import read_printed
 from capsym.engine.results import Result, Step, Symbol, Verdict
 
@@ -89,6 +89,8 @@ class Derivation:
             # nothing left to check, and the record says so instead of calling it an identity
             if any(_nonfinite(e) for e in _entries(lhs)):
                 raise StepError(self.key, rule, lhs, rhs, CheckFailed("the sides are not finite"))
+            if violations := bound_violations(lhs):
+                raise StepError(self.key, rule, lhs, rhs, CheckFailed("; ".join(violations)))
             self._steps.append(Step(lhs, rhs, rule, Check.COMPUTED, COMPUTED_DETAIL, label))
             return rhs
         start = time.perf_counter()
