@@ -693,7 +693,6 @@ def test_tilts_and_offsets_near_contact():
 
 # ---------------------------------------------------------------------------------------
 # (4) The package's solver, capsym.pair.energy(..., method="free"), against the reference.
-#     These fail (ImportError) until that function is merged: they are meant to.
 # ---------------------------------------------------------------------------------------
 
 _GAPS = [1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1000.0]
