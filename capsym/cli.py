@@ -50,36 +50,74 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
     )
 
 
+def _status(session, result) -> str:
+    """proved, or what keeps the result from being proved."""
+    if session.proved(result.key):
+        return "yes"
+    kinds = result.kinds
+    parts = [
+        f"{kinds[k]} {w}"
+        for k, w in (("computed by SymPy", "computed"), ("numeric spot check", "numeric"))
+        if k in kinds
+    ]
+    if result.tie not in ("step", "relation"):
+        parts.append("not a side of a checked step")
+    if any(not session.proved(k) for k in result.depends):
+        parts.append("uses an unproved result")
+    return "no: " + ", ".join(parts)
+
+
+_READINGS = {
+    "agrees": "agree with the transcription",
+    "differs": "differ from it",
+    "unmatched": "name symbols the transcription lacks",
+    "unparsed": "could not be parsed",
+}
+
+
 def _check(args) -> int:
+    from collections import Counter
+
     session = _session(not args.no_cache)
     start = time.perf_counter()
     rows, failures = _derive_all(session, progress=not args.json)
     session.save()
     if args.json:
-        print(json.dumps([_summary(r, s) for r, s in rows], indent=2))
+        print(json.dumps([_summary(session, r, s) for r, s in rows], indent=2))
     else:
         header = ["result", "paper label", "verdict", "steps", "proved", "seconds"]
         body = [
-            [
-                r.key,
-                r.label or "-",
-                r.verdict.value,
-                str(len(r.steps)),
-                "yes" if r.proved else "numeric",
-                f"{s:.2f}",
-            ]
+            [r.key, r.label or "-", r.verdict.value, str(len(r.steps)), _status(session, r), f"{s:.2f}"]
             for r, s in rows
         ]
         print(_table(header, body))
+        kinds = Counter()
+        for r, _ in rows:
+            kinds.update(r.kinds)
+        untied = sum(r.tie not in ("step", "relation") for r, _ in rows)
         print(
-            f"\n{len(rows)} results derived, {len(failures)} failed, in {time.perf_counter() - start:.1f} s"
+            f"\n{len(rows)} results derived, {len(failures)} failed, "
+            f"{sum(session.proved(r.key) for r, _ in rows)} proved, "
+            f"{untied} not a side of a checked step, in {time.perf_counter() - start:.1f} s"
+        )
+        print("steps: " + ", ".join(f"{n} {k}" for k, n in kinds.most_common()))
+        readings = Counter(r.reading for r, _ in rows if r.reading)
+        print(
+            "printed forms read by the LaTeX parser: "
+            + ", ".join(f"{readings[k]} {w}" for k, w in _READINGS.items())
+            + f"; {sum(r.printed_is_derived for r, _ in rows)} transcriptions are the derived expression itself"
+        )
+        print(
+            f"checks: {session.proofs} run now, {session.hits} from the cache, "
+            f"{session.repeats} repeated in this run; {session.recalled} results recalled "
+            "unchanged from the results cache"
         )
     for entry, message in failures:
         print(f"\nFAILED {entry.key}:\n{message}", file=sys.stderr)
     return 1 if failures else 0
 
 
-def _summary(result, seconds: float) -> dict:
+def _summary(session, result, seconds: float) -> dict:
     return {
         "key": result.key,
         "title": result.title,
@@ -88,7 +126,15 @@ def _summary(result, seconds: float) -> dict:
         "paper_label": result.label,
         "verdict": result.verdict.value,
         "steps": len(result.steps),
-        "proved": result.proved,
+        "proved": session.proved(result.key),
+        "kinds": result.kinds,
+        "tie": result.tie,
+        "printed_reading": None
+        if result.reading is None
+        else {"status": result.reading, "detail": result.reading_detail},
+        "printed_is_derived": result.printed_is_derived,
+        "premises": [s.rule for s in result.steps if s.check.value == "premise"],
+        "uses": list(result.depends),
         "checks": sorted({s.check.value for s in result.steps}),
         "seconds": round(seconds, 4),
     }

@@ -9,7 +9,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import sympy as sp
+from sympy.printing.latex import LatexPrinter
 
 from capsym.engine import Check, Result, Session, Verdict, entries
 from capsym.sections import PAPER
@@ -48,6 +48,7 @@ _CHECK_WORDS = {
     Check.INTEGRAL: "exact integral",
     Check.SERIES: "series",
     Check.NUMERIC: "numeric spot check (not a proof)",
+    Check.COMPUTED: "computed by SymPy (not a check)",
 }
 
 
@@ -71,8 +72,67 @@ def _text(s: str) -> str:
     return "".join(p if p.startswith("$") else "".join(table.get(c, c) for c in p) for p in parts)
 
 
+_GREEK = (
+    "alpha beta gamma delta epsilon varepsilon zeta eta theta vartheta iota kappa lambda mu nu xi pi "
+    "rho sigma tau upsilon phi varphi chi psi omega Gamma Delta Theta Lambda Xi Pi Sigma Phi Psi Omega"
+).split()
+_ALIASES = {"eps": "epsilon"}
+# a symbol written in prose: a Greek name or one letter, with an optional tilde, subscript
+# and superscript (one letter alone is a word, not a symbol)
+_NAMES = "|".join(sorted(_GREEK + list(_ALIASES), key=len, reverse=True))
+_SYMBOL = re.compile(
+    r"(?<![\w\\.])(?P<base>" + _NAMES + r"|[A-Za-z])(?P<tilde>~)?"
+    r"(?P<sub>_(?:\{[^{}$]*\}|[A-Za-z0-9]+))?(?P<sup>\^(?:\{[^{}$]*\}|-?[A-Za-z0-9]+))?(?![\w{])"
+)
+
+
+def _symbol_tex(match: re.Match) -> str | None:
+    base, tilde, sub, sup = match.group("base", "tilde", "sub", "sup")
+    greek = _ALIASES.get(base, base)
+    if greek not in _GREEK and not (tilde or sub or sup):
+        return None
+    tex = f"\\{greek}" if greek in _GREEK else base
+    if tilde:
+        tex = f"\\tilde{{{tex}}}"
+    for mark, part in (("_", sub), ("^", sup)):
+        if part:
+            body = part[1:].strip("{}")
+            tex += f"{mark}{{{body}}}"
+    return f"${tex}$"
+
+
+def _prose(s: str) -> str:
+    """Escape prose for LaTeX, with the symbols it names (theta_0, vartheta, h~_1, r^-n)
+    typeset as mathematics; inline $...$ is kept."""
+    out = []
+    for part in re.split(r"(\$[^$]*\$)", s):
+        if part.startswith("$"):
+            out.append(part)
+            continue
+        pos = 0
+        for match in _SYMBOL.finditer(part):
+            tex = _symbol_tex(match)
+            if tex is None:
+                continue
+            out.append(_text(part[pos : match.start()]) + tex)
+            pos = match.end()
+        out.append(_text(part[pos:]))
+    return "".join(out)
+
+
+class _Printer(LatexPrinter):
+    """SymPy's printer, except that a symbol named in LaTeX (a backslash in its name, such
+    as ``\\int_I (\\nabla h_j)^2 \\, dA``) is printed as written, not split into a base,
+    subscripts and superscripts."""
+
+    def _print_Symbol(self, expr, style="plain"):
+        if "\\" in expr.name:
+            return "{" + expr.name + "}"
+        return super()._print_Symbol(expr, style=style)
+
+
 def _math(expr) -> str:
-    return sp.latex(expr)
+    return _Printer().doprint(expr)
 
 
 def _relation(result: Result) -> str:
@@ -85,22 +145,44 @@ def _provenance(result: Result) -> str:
     return f"Result \\texttt{{{_text(result.key)}}}{where}{label}."
 
 
-def _result(result: Result) -> str:
-    lines = [f"\\subsection*{{{_text(result.title)}}}", _provenance(result), ""]
+def _standing(result: Result, proved: bool) -> str:
+    """What the result rests on: the kinds of its steps, and whether it is proved."""
+    kinds = ", ".join(f"{n} {_CHECK_WORDS[Check(k)].split(' (')[0]}" for k, n in result.kinds.items())
+    if proved:
+        return f"Steps: {kinds}. Proved.\n"
+    why = []
+    if Check.COMPUTED.value in result.kinds:
+        why.append("some steps were computed by SymPy, not checked")
+    if Check.NUMERIC.value in result.kinds:
+        why.append("some rest on numeric evidence")
+    if result.tie not in ("step", "relation"):
+        why.append("the result is not a side of a checked step")
+    if not why:
+        why.append("it uses a result that is not proved")
+    return f"Steps: {kinds}. Not proved: " + "; ".join(why) + ".\n"
+
+
+def _result(result: Result, proved: bool) -> str:
+    lines = [f"\\subsection*{{{_prose(result.title)}}}", _provenance(result), ""]
     lines.append("\\begin{enumerate}")
     for step in result.steps:
-        how = _CHECK_WORDS[step.check] + (f", {step.detail}" if step.detail else "")
-        lines.append(f"\\item {_text(step.rule)} \\hfill[{_text(how)}]")
-        lines.append(f"\\[ {_math(step.lhs)} = {_math(step.rhs)} \\]")
+        detail = step.detail if step.check is not Check.COMPUTED else ""
+        how = _CHECK_WORDS[step.check] + (f", {detail}" if detail else "")
+        lines.append(f"\\item {_prose(step.rule)} \\hfill[{_text(how)}]")
+        if step.check is Check.COMPUTED:  # one expression: "x = x" would be vacuous
+            lines.append(f"\\[ {_math(step.rhs)} \\]")
+        else:
+            lines.append(f"\\[ {_math(step.lhs)} = {_math(step.rhs)} \\]")
     lines.append("\\end{enumerate}")
     lines.append(f"Result: \\[ {_relation(result)} \\]")
+    lines.append(_standing(result, proved))
     if result.conditions:
-        lines.append("Valid for: " + "; ".join(_text(c) for c in result.conditions) + ".\n")
+        lines.append("Valid for: " + "; ".join(_prose(c) for c in result.conditions) + ".\n")
     if result.verdict is Verdict.NOT_PRINTED:
         lines.append("Not printed in the paper.\n")
     else:
         lines.append(f"Printed: \\[ {result.printed_display} \\]")
-        reason = f" {_text(result.reason)}" if result.reason else ""
+        reason = f" {_prose(result.reason)}" if result.reason else ""
         lines.append(f"Verdict: \\textbf{{{result.verdict.value}}}.{reason}\n")
     return "\n".join(lines)
 
@@ -115,14 +197,14 @@ def render(session: Session | None = None) -> dict[str, str]:
         raise ValueError(f"results name sections the paper does not have: {sorted(unknown)}")
     slugs = [slug for slug, title in PAPER.items() if any(r.section == title for r in results)]
     for slug in slugs:
-        body = [_result(r) for r in results if r.section == PAPER[slug]]
+        body = [_result(r, session.proved(r.key)) for r in results if r.section == PAPER[slug]]
         files[f"{slug}.tex"] = f"\\section{{{_text(PAPER[slug])}}}\n\n" + "\n".join(body)
     errata = [r for r in results if r.verdict.is_erratum]
     rows = []
     for r in errata:
         rows.append(
-            f"\\paragraph{{{_text(r.title)}}} {_provenance(r)} Verdict: \\textbf{{{r.verdict.value}}}.\n"
-            f"Printed: \\[ {r.printed_display} \\]\nDerived: \\[ {_relation(r)} \\]\n{_text(r.reason)}\n"
+            f"\\paragraph{{{_prose(r.title)}}} {_provenance(r)} Verdict: \\textbf{{{r.verdict.value}}}.\n"
+            f"Printed: \\[ {r.printed_display} \\]\nDerived: \\[ {_relation(r)} \\]\n{_prose(r.reason)}\n"
         )
     files["errata.tex"] = "\\section{Errata}\n\n" + "\n".join(rows)
     inputs = "".join(f"\\input{{{slug}}}\n" for slug in slugs)

@@ -8,13 +8,16 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
-from capsym.engine.checks import Check, CheckFailed, is_zero
+from capsym.engine.checks import Check, CheckFailed, _entries, _nonfinite, bound_violations, is_zero
+from capsym.engine.printed import read_printed
 from capsym.engine.results import Result, Step, Symbol, Verdict
 
 if TYPE_CHECKING:
     from capsym.engine.registry import Session
 
-__all__ = ["Derivation", "StepError", "VerdictError"]
+__all__ = ["COMPUTED_DETAIL", "Derivation", "StepError", "VerdictError"]
+
+COMPUTED_DETAIL = "the sides were identical as built: SymPy computed one from the other"
 
 
 class StepError(Exception):
@@ -74,11 +77,22 @@ class Derivation:
         """Check ``lhs = rhs`` by ``by`` and record it; returns ``rhs``.
 
         ``options`` go to the checker: ``order=(eps, n)`` for :attr:`Check.SERIES`,
-        ``points`` and ``dps`` for :attr:`Check.NUMERIC`.
+        ``points`` and ``dps`` for :attr:`Check.NUMERIC`.  Sides that are already the same
+        expression (SymPy computed one from the other) are recorded as
+        :attr:`Check.COMPUTED`, which is not a proof.
         """
-        if by is Check.PREMISE:
-            raise ValueError("use premise() for premises")
+        if by in (Check.PREMISE, Check.COMPUTED):
+            raise ValueError(f"a step cannot be taken by {by.value!r}")
         lhs, rhs = _sympify(lhs), _sympify(rhs)
+        if lhs == rhs:
+            # SymPy computed one side from the other before the step was taken: there is
+            # nothing left to check, and the record says so instead of calling it an identity
+            if any(_nonfinite(e) for e in _entries(lhs)):
+                raise StepError(self.key, rule, lhs, rhs, CheckFailed("the sides are not finite"))
+            if violations := bound_violations(lhs):
+                raise StepError(self.key, rule, lhs, rhs, CheckFailed("; ".join(violations)))
+            self._steps.append(Step(lhs, rhs, rule, Check.COMPUTED, COMPUTED_DETAIL, label))
+            return rhs
         start = time.perf_counter()
         try:
             outcome, cached = self._session.check(by, lhs, rhs, options)
@@ -180,7 +194,14 @@ class Derivation:
             dict(agrees_when or {}),
             differs_by,
         )
+        reading = self._read_printed(printed_tex, printed)
         return Result(
+            tie=self._tie(lhs, rhs),
+            reading=reading.status if reading else None,
+            reading_detail=reading.detail if reading else "",
+            printed_is_derived=printed is not None
+            and not getattr(printed, "is_Atom", False)
+            and (printed is rhs or printed is compared),
             key=self.key,
             title=self.title,
             section=self.section,
@@ -202,6 +223,40 @@ class Derivation:
             depends=tuple(dict.fromkeys(self._depends)),
             seconds=time.perf_counter() - self._start,
         )
+
+    def _read_printed(self, printed_tex, printed):
+        """The paper's LaTeX parsed and compared with the transcription (None if not printed)."""
+        if printed is None or printed_tex is None:
+            return None
+
+        def same(parsed, transcribed) -> bool:
+            try:
+                self._session.check(Check.IDENTITY, parsed, transcribed, {})
+            except CheckFailed:
+                return False
+            return True
+
+        return read_printed(printed_tex, printed, same)
+
+    def _tie(self, lhs, rhs) -> str | None:
+        """How the result rests on the steps: "step" if its right side is a side of a
+        checked step, "relation" if it expands to the last checked step's right side,
+        "premise" if it is a side of a premise only, else None."""
+        checked = [s for s in self._steps if s.check is not Check.PREMISE]
+        sides = {id(x) for s in checked for x in (s.lhs, s.rhs)}
+        if any(rhs == x for s in checked for x in (s.lhs, s.rhs)) or id(rhs) in sides:
+            return "step"
+        last = checked[-1].rhs if checked else None
+        if last is not None and isinstance(last, sp.MatrixBase) == isinstance(rhs, sp.MatrixBase):
+            # expanded only: simplify would cost more than the derivation for the many
+            # results that are not tied
+            if (not isinstance(rhs, sp.MatrixBase) or last.shape == rhs.shape) and _expands_to_zero(
+                rhs - last
+            ):
+                return "relation"
+        if any(rhs == x for s in self._steps for x in (s.lhs, s.rhs)):
+            return "premise"
+        return None
 
     def _check_verdict(self, rhs, printed, printed_tex, verdict, reason, convention, subs, differs_by):
         where = f"{self.key}: verdict {verdict.value!r}"
@@ -231,6 +286,11 @@ class Derivation:
             gap = _sub(rhs, subs) - mapped - (differs_by if differs_by is not None else 0)
             if not is_zero(gap):
                 raise VerdictError(f"{where}: the stated relation to print fails by {sp.simplify(gap)}")
+
+
+def _expands_to_zero(expr) -> bool:
+    entries = list(expr) if isinstance(expr, sp.MatrixBase) else [expr]
+    return all(sp.expand(e) == 0 for e in entries)
 
 
 def _sympify(x):

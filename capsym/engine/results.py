@@ -90,15 +90,33 @@ class Result:
     depends: tuple[str, ...] = ()
     seconds: float = 0.0
     subsection: str | None = None
+    tie: str | None = None  # how the result rests on its steps: "step", "relation", "premise"
+    reading: str | None = None  # the printed LaTeX parsed: "agrees", "differs", "unmatched", "unparsed"
+    reading_detail: str = ""
+    printed_is_derived: bool = False  # the transcription is the derived expression object itself
 
     @property
     def relation(self) -> sp.Eq:
         return sp.Eq(self.lhs, self.rhs, evaluate=False)
 
     @property
+    def kinds(self) -> dict[str, int]:
+        """How many steps are of each kind (premise, identity, ..., computed by SymPy)."""
+        counts = {c.value: 0 for c in Check}
+        for s in self.steps:
+            counts[s.check.value] += 1
+        return {k: n for k, n in counts.items() if n}
+
+    @property
     def proved(self) -> bool:
-        """True when no step rests on a numeric spot check alone."""
-        return all(s.check is not Check.NUMERIC for s in self.steps)
+        """True when every step is a premise or a proof: no numeric spot check, and no step
+        whose sides SymPy computed one from the other."""
+        return all(s.check is Check.PREMISE or s.check.is_proof for s in self.steps)
+
+    @property
+    def numeric_only(self) -> bool:
+        """True when some step rests on a numeric spot check alone."""
+        return any(s.check is Check.NUMERIC for s in self.steps)
 
     @property
     def printed_display(self) -> str | None:
