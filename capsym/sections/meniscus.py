@@ -147,11 +147,14 @@ def stress_divergence(d: Derivation):
     stress = sp.Matrix([[hx * hx - (hx**2 + hy**2) / 2, hx * hy], [hy * hx, hy * hy - (hx**2 + hy**2) / 2]])
     divergence = sp.Matrix([sp.diff(stress[i, 0], x) + sp.diff(stress[i, 1], y) for i in range(2)])
     laplacian = sp.diff(h, x, 2) + sp.diff(h, y, 2)
-    d.step(divergence[0], hx * laplacian, rule="d_j T_xj = h_x laplacian(h)")
-    d.step(divergence[1], hy * laplacian, rule="d_j T_yj = h_y laplacian(h)")
+    result = d.step(
+        divergence,
+        sp.Matrix([hx * laplacian, hy * laplacian]),
+        rule="d_j T_ij = h_i laplacian(h): the derivatives of |grad h|^2 / 2 cancel the cross terms",
+    )
     return d.result(
         sp.Symbol(r"\partial_j T_{ij}"),
-        sp.Matrix([hx, hy]) * laplacian,
+        result,
         symbols=(Symbol(x, "x", "m"), Symbol(y, "y", "m")),
         conditions=("T_ij = h_i h_j - (1/2) delta_ij |grad h|^2; zero where h is harmonic",),
         verdict=Verdict.NOT_PRINTED,
@@ -163,10 +166,12 @@ def energy_identity(d: Derivation):
     hx, hy = sp.diff(h, x), sp.diff(h, y)
     laplacian = sp.Derivative(h, (x, 2)) + sp.Derivative(h, (y, 2))
     divergence = sp.Derivative(h * hx, x) + sp.Derivative(h * hy, y)
-    d.step(divergence, hx**2 + hy**2 + h * laplacian, rule="div(h grad h) = |grad h|^2 + h laplacian(h)")
+    identity = d.step(
+        hx**2 + hy**2, divergence - h * laplacian, rule="div(h grad h) = |grad h|^2 + h laplacian(h)"
+    )
     return d.result(
         hx**2 + hy**2,
-        divergence - h * laplacian,
+        identity,
         symbols=(Symbol(x, "x", "m"), Symbol(y, "y", "m")),
         conditions=(
             "so (1/2) int |grad h|^2 = -(1/2) sum_k int_{contact line k} h dh/dn ds where h is harmonic",
