@@ -32,6 +32,7 @@ MODULES = (
     "electrostatics",
     "micropost",
     "greens",
+    "repulsion",
 )
 
 
