@@ -320,10 +320,7 @@ def matched_force(d: Derivation):
         GAMMA
         * q**2
         / 4
-        * (
-            _mismatch(A1, A2, phi) / sp.sinh(x) ** 2
-            - A1 * A2 * (1 - 2 * sp.sin(phi / 2) ** 2) / sp.cosh(x / 2) ** 2
-        )
+        * (_mismatch(A1, A2, phi) / sp.sinh(x) ** 2 - A1 * A2 * sp.cos(phi) / sp.cosh(x / 2) ** 2)
     )
     d.step(
         plain,
@@ -376,8 +373,8 @@ def matched_interaction(d: Derivation):
         rule="Delta E = E(d) - E(oo)",
     )
     in_t = _scaled(d, grouped, [("coth_minus_one", q), ("csch", q)])
-    value = GAMMA * q / 2 * t * (S * t - 2 * A1 * A2 * (1 - 2 * sp.sin(phi / 2) ** 2)) / (1 - t**2)
-    d.step(in_t, value, rule="gather the terms, cos phi = 1 - 2 sin^2(phi/2)")
+    value = GAMMA * q / 2 * t * (S * t - 2 * A1 * A2 * sp.cos(phi)) / (1 - t**2)
+    d.step(in_t, value, rule="gather the terms over 1 - e^{-2qd}")
     return d.result(
         sp.Symbol(r"\Delta E"),
         value,
@@ -740,9 +737,13 @@ def gap_far(d: Derivation):
 
 # -- numeric functions ------------------------------------------------------------------------
 
-S_HALF = sp.Symbol("s", real=True)  # sin(phi / 2), or cos(phi / 2) for amplitudes of opposite sign
-_M = (("d", D), ("q", q), ("A1", A1), ("A2", A2), ("s", S_HALF), ("gamma", GAMMA))
-_HALF = {phi: 2 * sp.asin(S_HALF)}
+# the phase enters as s = sin(phi/2) in the mismatch, which never cancels, and as c = cos phi in
+# the attraction, each computed from phi to full precision (1 - 2 s^2 would lose cos phi near pi/2);
+# for amplitudes of opposite sign the caller passes cos(phi/2), -cos phi and -A_2
+S_HALF = sp.Symbol("s", real=True)
+C_PHI = sp.Symbol("c", real=True)
+_M = (("d", D), ("q", q), ("A1", A1), ("A2", A2), ("s", S_HALF), ("c", C_PHI), ("gamma", GAMMA))
+_HALF = {sp.sin(phi / 2): S_HALF, sp.cos(phi): C_PHI}
 _U = (("d", D), ("q1", q1), ("q2", q2), ("A1", A1), ("A2", A2), ("gamma", GAMMA))
 NUMERIC = (
     Numeric("energy_matched", "repulsion.energy", _M, fix=_HALF),
