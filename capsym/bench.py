@@ -470,6 +470,7 @@ TABLES = {
     "asymptotics": asymptotics_table,
     "electrostatics": electrostatics_table,
     "migration": migration_table,
+    "repulsion": lambda points: __import__("capsym.repulsion").repulsion.bench(min(points, 10**5)),
 }
 
 

@@ -319,3 +319,105 @@ def equilibrium_gap(
     gaps_out = gaps[()] if gaps.ndim == 0 else gaps
     errors_out = errors[()] if errors.ndim == 0 else errors
     return (gaps_out, errors_out) if error else gaps_out
+
+
+# -- speed against error (``capsym bench repulsion``) ------------------------------------------
+
+_BENCH_CASES = (
+    ("identical lines", {"k": 1.0, "A1": 1.0, "A2": 1.0}),
+    ("A2 = 0.7 A1", {"k": 1.0, "A1": 1.0, "A2": 0.7}),
+    ("phase pi/2", {"k": 1.0, "A1": 1.0, "A2": 0.5, "phase": math.pi / 2}),
+    ("opposite signs", {"k": 1.0, "A1": 1.0, "A2": -1.0, "phase": math.pi}),
+    ("k2 = 1.7 k", {"k": 1.0, "A1": 1.0, "A2": 0.6, "k2": 1.7}),
+    ("gravity, lc = 2/k", {"k": 1.0, "A1": 0.4, "A2": 0.5, "phase": 0.4, "lc": 2.0}),
+)
+
+
+def _plain(kind, d, k, A1, A2, phase=0.0, gamma=1.0, lc=math.inf, k2=None):
+    """The plain coth and 1/sinh forms in mpmath, with digits enough for coth x - 1, and the
+    size of their terms (the scale of a result that changes sign)."""
+    import mpmath
+
+    x_max = d * math.hypot(max(k, k2 or k), 0 if lc == math.inf else 1 / lc)
+    with mpmath.workdps(50 + int(x_max)):
+        d, k, A1, A2, phase, gamma = map(mpmath.mpf, (d, k, A1, A2, phase, gamma))
+        inv = 0 if lc == math.inf else 1 / mpmath.mpf(lc) ** 2
+        q1 = mpmath.sqrt(k**2 + inv)
+        if k2 is None or k2 == k:
+            x, S, P = q1 * d, A1**2 + A2**2, 2 * A1 * A2 * mpmath.cos(phase)
+            terms = {
+                "energy": (S * q1 * mpmath.coth(x) / 4, -P * q1 / mpmath.sinh(x) / 4),
+                "interaction": (S * q1 * (mpmath.coth(x) - 1) / 4, -P * q1 / mpmath.sinh(x) / 4),
+                "force": (
+                    q1**2 * (S - P) / mpmath.sinh(x) ** 2 / 4,
+                    -(q1**2) * P * mpmath.tanh(x / 2) / mpmath.sinh(x) / 4,
+                ),
+            }[kind]
+        else:
+            q2 = mpmath.sqrt(mpmath.mpf(k2) ** 2 + inv)
+            pairs = ((A1, q1), (A2, q2))
+            terms = {
+                "energy": tuple(A**2 * q * mpmath.coth(q * d) / 4 for A, q in pairs),
+                "interaction": tuple(A**2 * q * (mpmath.coth(q * d) - 1) / 4 for A, q in pairs),
+                "force": tuple(A**2 * q**2 / mpmath.sinh(q * d) ** 2 / 4 for A, q in pairs),
+            }[kind]
+        return gamma * sum(terms), gamma * sum(abs(t) for t in terms)
+
+
+def bench(points: int = 10**5) -> str:
+    """Time per point and the largest error in ulps against mpmath (plain forms, 50 digits and
+    more) over q d from 1e-8 to 1e3; for the force and the d-dependent energy, which change
+    sign, in ulps of the size of their terms."""
+    import time
+
+    import mpmath
+
+    functions = {"energy": wall_energy, "interaction": wall_interaction, "force": wall_force}
+    kd = np.geomspace(1e-8, 1e3, points)
+    sample = np.geomspace(1e-8, 1e3, 111)
+    rows = []
+    for label, kw in _BENCH_CASES:
+        cells = [label]
+        for kind, fn in functions.items():
+            best = min(_time(lambda fn=fn, kw=kw: fn(kd, **kw), time) for _ in range(3))
+            got = fn(sample, **kw)
+            worst = worst_scaled = 0.0
+            rate = math.hypot(max(kw["k"], kw.get("k2") or 0.0), 1 / kw.get("lc", math.inf))
+            for x, g in zip(sample, got, strict=True):
+                value, size = _plain(kind, float(x), **kw)
+                scale = float(abs(value) if kind == "energy" else size)
+                if scale < 1e-300:
+                    continue
+                ulps = float(abs(mpmath.mpf(float(g)) - value)) / float(np.spacing(scale))
+                worst = max(worst, ulps)
+                worst_scaled = max(worst_scaled, ulps / (1 + rate * x))
+            cells.append(f"{best / points * 1e9:.0f} ns, {worst:.1f} ({worst_scaled:.1f})")
+        rows.append(cells)
+    header = "| contact lines | energy | interaction | force |\n|---|---|---|---|\n"
+    table = header + "\n".join("| " + " | ".join(r) + " |" for r in rows)
+    gap = {
+        "k": 1.0,
+        "A1": 0.1,
+        "A2": 0.1,
+        "k2": 1.5,
+        "width": 20.0,
+        "a": 5.0,
+        "h1": 0.5,
+        "h2": 0.5,
+        "offset": 20.0,
+    }
+    seconds = min(_time(lambda: equilibrium_gap(**gap), time) for _ in range(3))
+    value, err = equilibrium_gap(**gap, error=True)
+    return (
+        f"{table}\n\nEach cell: time per point ({points} separations in one call), then the largest error in "
+        "ulps against mpmath over 111 separations, and in brackets that error divided by 1 + q d (rounding "
+        "q d once moves e^{-qd} by q d ulps; without gravity and with k2 = None q = k exactly).\n\n"
+        f"`equilibrium_gap` (k2 = 1.5 k): {seconds * 1e3:.1f} ms per gap, d = {value:.6f}, "
+        f"estimated error {err:.1e}."
+    )
+
+
+def _time(fn, time) -> float:
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
