@@ -1,8 +1,9 @@
 """Energy scales: tensions in kT/nm^2, energies in kT, and the paper's stated numbers checked.
 
-:func:`claims` recomputes each number the review states about energy scales from the
-parameters it gives, and says whether it follows.  Where the review leaves a parameter out
-(the oil-water tension, the post radius, the path), the assumption is stated in the claim.
+:func:`claims` lists each number the review states about energy scales, recomputed by the
+derivations ``claims.*`` of ``capsym check`` from the parameters it gives, and whether it
+follows.  Where the review leaves a parameter out (the oil-water tension, the post radius,
+the path), the assumption is stated in the result.
 """
 
 from __future__ import annotations
@@ -80,78 +81,25 @@ class Claim:
     note: str
 
 
-_OIL_WATER = 0.050  # N/m: hexadecane-water is about 50-53 mN/m; the review gives no value
+def claims() -> list[Claim]:
+    """Every energy-scale number of the sections on experiments and curved interfaces.
 
+    A thin view of the results ``claims.*`` of ``capsym check`` (module
+    ``capsym.sections.claims``, at T = 298.15 K), where each is derived with its assumptions
+    and verdict; this imports SymPy.
+    """
+    from capsym.engine import Session, Verdict, entries
+    from capsym.sections import load
+    from capsym.sections.claims import SUMMARY
 
-def claims(T: float = ROOM) -> list[Claim]:
-    """Every energy-scale number of the sections on experiments and curved interfaces."""
-    kt = kT(T)
+    load()
+    session = Session()
     out = []
-    lo, hi = 10 * kt / 1e-21, 20 * kt / 1e-21  # mN/m
-    out.append(
-        Claim(
-            "Experimental observations",
-            "typical surface tensions are roughly 10-20 kT/nm^2",
-            f"10-20 kT/nm^2 is {lo:.0f}-{hi:.0f} mN/m; air-water 72 mN/m = "
-            f"{tension_kT_per_nm2(72.0, T):.1f} kT/nm^2, oil-water 50 mN/m = {tension_kT_per_nm2(50.0, T):.1f}",
-            True,
-            "follows for the usual air-water and oil-water tensions",
-        )
-    )
-    small, large = (math.pi * 0.072 * (d / 2) ** 2 / kt for d in (7e-6, 10e-6))
-    out.append(
-        Claim(
-            "Experimental observations",
-            "microcylinders 7-10 um in diameter: gamma pi a^2 ~ 10^7 kT",
-            f"gamma pi a^2 = {small:.1e}-{large:.1e} kT at 72 mN/m (a = 3.5-5 um)",
-            False,
-            "gamma pi a^2 is ~10^9 kT, a hundred times the stated estimate (at 50 mN/m still 5e8-1e9)",
-        )
-    )
-    kappa = chain_rigidity(0.003, 0.070, 2.25e-6)
-    out.append(
-        Claim(
-            "Experimental observations",
-            "kappa = e1 gamma R^3 with e1 ~ 0.003, gamma = 70 mN/m, R = 2.25 um: about 6x10^5 kT um",
-            f"kappa = {kappa / kt / 1e-6:.2e} kT um",
-            True,
-            "follows",
-        )
-    )
-    per_length = kappa * (1 / 100e-6) ** 2 / 2 / kt  # kT per metre of chain
-    out.append(
-        Claim(
-            "Experimental observations",
-            "10^3-10^4 kT of elastic energy for a chain of curvature (100 um)^-1",
-            f"kappa C^2 / 2 = {per_length * 1e-6:.0f} kT per um of chain: 10^3-10^4 kT for chains "
-            f"{1e3 / per_length * 1e6:.0f}-{1e4 / per_length * 1e6:.0f} um long",
-            None,
-            "the chain length is not given; the range follows for chains of tens to hundreds of um",
-        )
-    )
-    a, h_hi = 5e-6, 30e-9
-    need = 2 * 1e5 * kt / (math.pi * _OIL_WATER * a**2 * h_hi)
-    out.append(
-        Claim(
-            "Curved interface, microdisks",
-            "disks a = 5 um, h_p 25-30 nm: dissipation energies over paths > 10^5 kT",
-            f"with the paper's closure at {_OIL_WATER * 1e3:.0f} mN/m this needs a change of deviatoric "
-            f"curvature of at least {need:.2e} 1/m (h_p = 30 nm) along the path, i.e. 2 R_m tan(psi)/L^2 "
-            f"reaching it: L <= {math.sqrt(2 * 100e-6 * math.tan(math.radians(16.5)) / need) * 1e6:.0f} um "
-            "for a 100 um post",
-            None,
-            "the post radius, path and tension are not given; 10^5 kT is reached only on paths ending a few "
-            "radii from a post of ~100 um, while the analysis is said to stop ~10 radii from contact; with the "
-            "consistent closure h_p is about half the inferred 25-30 nm",
-        )
-    )
-    out.append(
-        Claim(
-            "Curved interface, microspheres",
-            "6x10^3 < Delta E < 5x10^5 kT",
-            "not recomputable (h_p not given)",
-            None,
-            "the cited study of microspheres reports 6x10^3-5x10^4 kT; the upper bound here is ten times that",
-        )
-    )
+    for entry in entries():
+        if not entry.key.startswith("claims."):
+            continue
+        r = session.derive(entry.key)
+        follows = {Verdict.AGREES: True, Verdict.UNDERSPECIFIED: None}.get(r.verdict, False)
+        where = r.section if r.subsection is None else f"{r.section}: {r.subsection}"
+        out.append(Claim(where, SUMMARY[entry.key], "; ".join(r.conditions), follows, r.reason or "follows"))
     return out

@@ -33,6 +33,7 @@ MODULES = (
     "micropost",
     "greens",
     "repulsion",
+    "claims",
 )
 
 
