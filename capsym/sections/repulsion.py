@@ -624,7 +624,7 @@ def normalisation(d: Derivation):
         symbols=(*described(among=scale), Symbol(_A, "amplitude of the contact lines", "m")),
         conditions=(WALLS, "small slopes, k A << 1: exactly quadratic"),
         printed=GAMMA * A_2,
-        printed_tex=r"we normalize the capillary energy by $\gamma A_2$",
+        printed_tex=r"\text{we normalize the capillary energy by $\gamma A_2$}",
         verdict=Verdict.TYPO,
         agrees_when={A_2: _A**2},
         reason="gamma A_2 should read gamma A^2 (the energy is exactly quadratic in the amplitudes at small slope; "
