@@ -280,3 +280,59 @@ def test_gap_validation():
         equilibrium_gap(**{**GAP, "h2": -0.5})
     with pytest.raises(ValueError, match="width must be"):
         equilibrium_gap(**{**GAP, "width": 0.0})
+
+
+def test_generated_numpy_and_mpmath_back_ends_agree():
+    from capsym._generated import repulsion as fast
+    from capsym._generated import repulsion_mp as slow
+
+    rng = np.random.default_rng(0)
+    for name in ("energy_matched", "force_matched", "interaction_matched_far", "interaction_matched_near"):
+        for _ in range(20):
+            d, q = rng.uniform(0.01, 5, 2)
+            A1, A2 = rng.uniform(0, 1, 2)
+            phase = rng.uniform(0, math.pi)
+            args = (d, q, A1, A2, math.sin(phase / 2), math.cos(phase), 1.3)
+            with mpmath.workdps(30):
+                assert getattr(fast, name)(*args) == pytest.approx(
+                    float(getattr(slow, f"{name}_mp")(*args)), rel=1e-13
+                )
+    for name in ("energy_mismatched", "force_mismatched", "interaction_mismatched"):
+        for _ in range(20):
+            args = (*rng.uniform(0.01, 5, 3), *rng.uniform(-1, 1, 2), 0.7)
+            with mpmath.workdps(30):
+                assert getattr(fast, name)(*args) == pytest.approx(
+                    float(getattr(slow, f"{name}_mp")(*args)), rel=1e-13
+                )
+
+
+def test_derived_forms_and_verdicts(session):
+    import sympy as sp
+
+    from capsym.engine import Verdict
+    from capsym.sections.repulsion import A1, A2, GAMMA, D, phi, q
+
+    r = session.derive("repulsion.energy")
+    plain = GAMMA * q / 4 * ((A1**2 + A2**2) * sp.coth(q * D) - 2 * A1 * A2 * sp.cos(phi) / sp.sinh(q * D))
+    point = {A1: 0.3, A2: -0.8, phi: 1.1, q: 1.7, D: 0.4, GAMMA: 2.0}
+    assert float(r.rhs.subs(point)) == pytest.approx(float(plain.subs(point)), rel=1e-14)
+    verdicts = {
+        key: session.derive(f"repulsion.{key}").verdict
+        for key in (
+            "identical_walls",
+            "mismatched_walls",
+            "repulsive_range",
+            "normalisation",
+            "pinned_energy",
+        )
+    }
+    assert verdicts == {
+        "identical_walls": Verdict.AGREES,
+        "mismatched_walls": Verdict.AGREES,
+        "repulsive_range": Verdict.SUBTLE,
+        "normalisation": Verdict.TYPO,
+        "pinned_energy": Verdict.AGREES,
+    }
+    root = session.derive("repulsion.repulsive_range").rhs
+    assert root.subs({A2: A1, phi: 0}) == 0
+    assert float(root.subs({A1: 1.0, A2: 0.25, phi: 0})) == pytest.approx(math.log(4))

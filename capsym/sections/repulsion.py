@@ -514,6 +514,43 @@ def _sign_symbols(expr):
     return (*_symbols(expr), *(s for s in _AMPLITUDES if s.symbol in expr.free_symbols))
 
 
+@_near("repulsion.pinned_energy", title="With pinned contact lines the energy is gamma times the interface area")
+def pinned_energy(d: Derivation):
+    S_LV, A_SL, A_SV = sp.symbols("S_LV A_SL A_SV", positive=True)
+    g_SL, g_SV = sp.symbols("gamma_SL gamma_SV", positive=True)
+    d.premise(
+        E,
+        GAMMA * S_LV + g_SL * A_SL + g_SV * A_SV,
+        rule="the surface energies of the liquid-vapour, solid-liquid and solid-vapour interfaces",
+    )
+    d.premise(
+        sp.Derivative(g_SL * A_SL + g_SV * A_SV, D),
+        0,
+        rule="pinned contact lines do not move on the particles, so their wetted areas, and the wetting "
+        "energies, do not change as the particles approach: they are the reference energy",
+    )
+    slope2 = sp.Symbol(r"|\nabla h|^2", positive=True)
+    eps = sp.Symbol("epsilon", positive=True)
+    d.step(
+        sp.sqrt(1 + eps**2 * slope2),
+        1 + eps**2 * slope2 / 2,
+        rule="the area element of z = eps h(x, y): gamma S_LV = gamma (projected area) + (gamma/2) integral "
+        "|grad h|^2 to second order in the slopes; the projected area is fixed (what the strip between the "
+        "particles loses, the interface outside gains), so the d-dependent energy is the wall energy",
+        by=Check.SERIES,
+        order=(eps, 4),
+    )
+    return d.result(
+        E,
+        GAMMA * S_LV,
+        symbols=(*described(among=GAMMA), Symbol(S_LV, "area of the liquid-vapour interface", "m^2")),
+        conditions=("pinned contact lines", "up to the constant wetting energies", "gravity neglected (l_c -> oo)"),
+        printed=GAMMA * S_LV,
+        printed_tex=r"\text{the pair interaction energy $E$ is given by $E=\gamma S_{LV}$}",
+        verdict=Verdict.AGREES,
+    )
+
+
 @_near("repulsion.identical_walls", title="Identical contact lines in phase attract at every separation")
 def identical_walls(d: Derivation):
     force = d.use("repulsion.force").rhs.subs({A1: _A, A2: _A, phi: 0})
