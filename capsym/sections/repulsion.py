@@ -514,7 +514,9 @@ def _sign_symbols(expr):
     return (*_symbols(expr), *(s for s in _AMPLITUDES if s.symbol in expr.free_symbols))
 
 
-@_near("repulsion.pinned_energy", title="With pinned contact lines the energy is gamma times the interface area")
+@_near(
+    "repulsion.pinned_energy", title="With pinned contact lines the energy is gamma times the interface area"
+)
 def pinned_energy(d: Derivation):
     S_LV, A_SL, A_SV = sp.symbols("S_LV A_SL A_SV", positive=True)
     g_SL, g_SV = sp.symbols("gamma_SL gamma_SV", positive=True)
@@ -544,7 +546,11 @@ def pinned_energy(d: Derivation):
         E,
         GAMMA * S_LV,
         symbols=(*described(among=GAMMA), Symbol(S_LV, "area of the liquid-vapour interface", "m^2")),
-        conditions=("pinned contact lines", "up to the constant wetting energies", "gravity neglected (l_c -> oo)"),
+        conditions=(
+            "pinned contact lines",
+            "up to the constant wetting energies",
+            "gravity neglected (l_c -> oo)",
+        ),
         printed=GAMMA * S_LV,
         printed_tex=r"\text{the pair interaction energy $E$ is given by $E=\gamma S_{LV}$}",
         verdict=Verdict.AGREES,
