@@ -33,6 +33,8 @@ MODULES = (
     "electrostatics",
     "micropost",
     "greens",
+    "repulsion",
+    "claims",
     "meniscus",
 )
 
