@@ -722,7 +722,11 @@ def gap_contact(d: Derivation):
     matched = -sp.diff(_plain_matched(d, d.use("repulsion.mode_energy").rhs), D)
     mismatch = A1**2 + A2**2 - 2 * A1 * A2 * sp.cos(phi)
     d.step(
-        matched, GAMMA * mismatch / (4 * D**2), rule="near contact (q d << 1)", by=Check.SERIES, order=(D, 0)
+        D**2 * matched,
+        GAMMA * mismatch / 4,
+        rule="near contact (q d << 1): d^2 F = gamma (A_1^2 + A_2^2 - 2 A_1 A_2 cos phi) / 4 + O(d^2)",
+        by=Check.SERIES,
+        order=(D, 2),
     )
     gap = d.solve(
         sp.Eq(W * GAMMA * mismatch / (4 * D**2), 4 * Cq / r0**5),
