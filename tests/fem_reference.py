@@ -1,0 +1,534 @@
+"""A finite-element reference for the small-slope meniscus around pinned particles in a dish.
+
+The interface height h is harmonic in the liquid region Omega: a disk of radius ``dish``
+(h = 0 on its wall) less the particles' footprints, on whose contact lines h is pinned to
+given data.  Nothing here comes from :mod:`capsym.meniscus`: the geometry is built from its
+exact description (circles, ellipses, rounded rectangles) with gmsh's OpenCASCADE kernel,
+the mesh is gmsh's, and the Laplace problem is assembled and solved with scikit-fem.
+
+Discretisation
+--------------
+Quadratic (P2) Lagrange elements on quadratic (isoparametric) triangles: gmsh places each
+boundary edge's middle node on the exact curve, so the discrete boundary interpolates the
+curve with an O(size^3) error and the energy converges as O(size^4) for smooth data.  The
+contact-line data are interpolated at the boundary nodes (vertices and middle nodes), all of
+which lie on the exact curve.  Mesh sizes are proportional to one parameter ``size``: the
+element size on the contact lines, growing to ``far * size`` away from them, with an extra
+refinement ``corner`` on strongly curved arcs (rounded corners, ellipse tips).
+
+What is computed (gamma = 1, lengths in the particles' unit)
+------------------------------------------------------------
+- ``energy``: (1/2) int_Omega |grad h|^2 = (1/2) u^T K u.
+- ``forces`` and ``torques`` on each particle from the Maxwell stress
+  T_ij = d_i h d_j h - (1/2) delta_ij |grad h|^2,
+  F_j = -oint_C T_ij n_i ds, n out of the particle into the liquid, and the torque about the
+  particle's centre -oint_C (x - c) x (T n) ds.  Since d_i T_ij = 0 where h is harmonic, the
+  contact-line integral equals the domain integral int_Omega T_ij d_i theta dA for any
+  smooth theta equal to 1 on that contact line and 0 on every other boundary; the domain
+  form converges like the energy and is the one returned (``line_forces`` gives the direct
+  contact-line integral, which converges only like the boundary gradient).  With the data
+  carried rigidly with the particle, F = -dE/dX and the torque is -dE/dpsi (checked against
+  finite differences of these energies in the tests).
+
+``convergence`` runs a sequence of meshes, fits E(size) = E_inf + C size^p by least squares
+and returns the extrapolated energy, the fitted rate and a table (``convergence_table``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = [
+    "Hole",
+    "Solution",
+    "circle",
+    "convergence",
+    "convergence_table",
+    "ellipse",
+    "elliptic_quadrupole_data",
+    "quadrupole_data",
+    "rounded_rectangle",
+    "solve",
+    "undulation_data",
+]
+
+Data = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+# ---------------------------------------------------------------- contact-line data
+
+
+def quadrupole_data(h: float, alpha: float, centre=(0.0, 0.0)) -> Data:
+    """Height h cos 2(phi - alpha), phi the polar angle about ``centre`` from the x axis."""
+    cx, cy = centre
+
+    def data(x, y):
+        phi = np.arctan2(y - cy, x - cx)
+        return h * np.cos(2.0 * (phi - alpha))
+
+    return data
+
+
+def undulation_data(n: int, amplitude: float, phase: float = 0.0, centre=(0.0, 0.0)) -> Data:
+    """Height amplitude cos n (phi - phase), phi the polar angle about ``centre``."""
+    cx, cy = centre
+
+    def data(x, y):
+        phi = np.arctan2(y - cy, x - cx)
+        return amplitude * np.cos(n * (phi - phase))
+
+    return data
+
+
+def elliptic_quadrupole_data(H: float, centre, a: float, b: float, angle: float = 0.0) -> Data:
+    """Height H cos 2 eta on an ellipse, x' = a cos eta, y' = b sin eta in its own frame.
+
+    cos 2 eta = (X^2 - Y^2) / (X^2 + Y^2) with X = x'/a, Y = y'/b, exact on the ellipse
+    (where X^2 + Y^2 = 1) and independent of how far a node sits from it.
+    """
+    cx, cy = centre
+    c, s = math.cos(angle), math.sin(angle)
+
+    def data(x, y):
+        X = ((x - cx) * c + (y - cy) * s) / a
+        Y = (-(x - cx) * s + (y - cy) * c) / b
+        return H * (X * X - Y * Y) / (X * X + Y * Y)
+
+    return data
+
+
+# ---------------------------------------------------------------- footprints
+
+
+@dataclass(frozen=True)
+class Hole:
+    """A particle's footprint: how gmsh builds it, its pinned data and a cut-off gauge.
+
+    ``gauge(x, y)`` is 1 on the contact line and grows outward; the force weight theta is 1
+    where gauge <= 1 and falls smoothly to 0 at gauge = ``reach`` (which must stay clear of
+    every other boundary).  ``centre`` is the point torques are taken about.
+    """
+
+    kind: str
+    centre: tuple[float, float]
+    params: tuple[float, ...]
+    data: Data = field(compare=False)
+    reach: float = 1.5
+
+    def gauge(self, x, y):
+        cx, cy = self.centre
+        if self.kind == "circle":
+            (r,) = self.params
+            return np.hypot(x - cx, y - cy) / r
+        if self.kind == "ellipse":
+            a, b, angle = self.params
+            c, s = math.cos(angle), math.sin(angle)
+            X = ((x - cx) * c + (y - cy) * s) / a
+            Y = (-(x - cx) * s + (y - cy) * c) / b
+            return np.hypot(X, Y)
+        # rounded rectangle: a smooth superellipse-like gauge through its bounding box
+        hx, hy, _ = self.params
+        return np.maximum(np.abs(x - cx) / hx, np.abs(y - cy) / hy)
+
+    def build(self, occ) -> int:
+        """Add the footprint as an OCC surface; return its tag."""
+        cx, cy = self.centre
+        if self.kind == "circle":
+            (r,) = self.params
+            return occ.addDisk(cx, cy, 0.0, r, r)
+        if self.kind == "ellipse":
+            a, b, angle = self.params
+            tag = occ.addDisk(cx, cy, 0.0, a, b)
+            if angle:
+                occ.rotate([(2, tag)], cx, cy, 0.0, 0.0, 0.0, 1.0, angle)
+            return tag
+        hx, hy, r = self.params
+        return occ.addRectangle(cx - hx, cy - hy, 0.0, 2 * hx, 2 * hy, roundedRadius=r)
+
+    def spots(self) -> list[tuple[float, float]]:
+        """Points of high curvature where the mesh is refined further."""
+        cx, cy = self.centre
+        if self.kind == "ellipse":
+            a, _, angle = self.params
+            c, s = math.cos(angle), math.sin(angle)
+            return [(cx + a * c, cy + a * s), (cx - a * c, cy - a * s)]
+        if self.kind == "rectangle":
+            hx, hy, r = self.params
+            d = r * (1.0 - 1.0 / math.sqrt(2.0))
+            return [(cx + i * (hx - d), cy + j * (hy - d)) for i in (-1, 1) for j in (-1, 1)]
+        return []
+
+    def extent(self) -> float:
+        """A radius enclosing the footprint about its centre."""
+        if self.kind == "circle":
+            return self.params[0]
+        if self.kind == "ellipse":
+            return self.params[0]
+        return math.hypot(self.params[0], self.params[1])
+
+
+def circle(centre, radius: float, data: Data, reach: float = 1.25) -> Hole:
+    """A circular footprint."""
+    return Hole("circle", (float(centre[0]), float(centre[1])), (float(radius),), data, reach)
+
+
+def ellipse(centre, a: float, b: float, data: Data, angle: float = 0.0, reach: float = 1.4) -> Hole:
+    """An elliptic footprint, semi-axes a >= b, major axis at ``angle`` from the x axis."""
+    if not a >= b > 0:
+        raise ValueError(f"ellipse needs a >= b > 0, got a={a}, b={b}")
+    return Hole(
+        "ellipse", (float(centre[0]), float(centre[1])), (float(a), float(b), float(angle)), data, reach
+    )
+
+
+def rounded_rectangle(
+    centre, half_x: float, half_y: float, corner_radius: float, data: Data, reach=1.5
+) -> Hole:
+    """An axis-aligned rectangle, |x| <= half_x, |y| <= half_y, corners rounded by arcs of
+    radius ``corner_radius`` tangent to both sides (the rectangle less its corners)."""
+    if not 0 < corner_radius < min(half_x, half_y):
+        raise ValueError(f"corner_radius must lie in (0, {min(half_x, half_y)}), got {corner_radius}")
+    params = (float(half_x), float(half_y), float(corner_radius))
+    return Hole("rectangle", (float(centre[0]), float(centre[1])), params, data, reach)
+
+
+# ---------------------------------------------------------------- meshing
+
+
+@contextlib.contextmanager
+def _gmsh():
+    import gmsh
+
+    fresh = not gmsh.isInitialized()
+    if fresh:
+        gmsh.initialize(interruptible=False)
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.option.setNumber("General.NumThreads", 1)
+    gmsh.model.add("dish")
+    try:
+        yield gmsh
+    finally:
+        gmsh.model.remove()
+        if fresh:
+            gmsh.finalize()
+
+
+def _mesh(holes: Sequence[Hole], dish: float, size: float, far: float, corner: float):
+    """Quadratic triangles of the dish less the holes; returns (MeshTri2, curve owner map).
+
+    ``owner[k]`` lists the boundary node indices of hole k (k = len(holes) is the dish wall).
+    """
+    import skfem
+
+    with _gmsh() as gmsh:
+        occ = gmsh.model.occ
+        disk = occ.addDisk(0.0, 0.0, 0.0, dish, dish)
+        tools = [(2, hole.build(occ)) for hole in holes]
+        out, _ = occ.cut([(2, disk)], tools)
+        occ.synchronize()
+        (surface,) = [tag for dim, tag in out if dim == 2]
+        curves = [abs(tag) for _, tag in gmsh.model.getBoundary([(2, surface)], oriented=False)]
+
+        # which hole each curve belongs to: the nearest centre among the holes that enclose it
+        owner_of = {}
+        for tag in curves:
+            x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(1, tag)
+            mx, my = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+            if max(x1 - x0, y1 - y0) > 1.5 * dish:
+                owner_of[tag] = len(holes)
+                continue
+            d = [math.hypot(mx - h.centre[0], my - h.centre[1]) / h.extent() for h in holes]
+            owner_of[tag] = int(np.argmin(d))
+        hole_curves = [t for t in curves if owner_of[t] < len(holes)]
+
+        fields = []
+        mesh_field = gmsh.model.mesh.field
+        dist = mesh_field.add("Distance")
+        mesh_field.setNumbers(dist, "CurvesList", hole_curves)
+        mesh_field.setNumber(dist, "Sampling", 400)
+        thr = mesh_field.add("Threshold")
+        mesh_field.setNumber(thr, "InField", dist)
+        mesh_field.setNumber(thr, "SizeMin", size)
+        mesh_field.setNumber(thr, "SizeMax", far * size)
+        mesh_field.setNumber(thr, "DistMin", 0.05)
+        mesh_field.setNumber(thr, "DistMax", 0.05 + (far - 1.0) * 0.25)
+        fields.append(thr)
+        # graded refinement towards the strongly curved spots (corner arcs, ellipse tips)
+        for hole in holes:
+            for sx, sy in hole.spots():
+                me = mesh_field.add("MathEval")
+                mesh_field.setString(
+                    me, "F", f"{corner * size!r} + 0.25 * Sqrt((x - ({sx!r}))^2 + (y - ({sy!r}))^2)"
+                )
+                fields.append(me)
+        mn = mesh_field.add("Min")
+        mesh_field.setNumbers(mn, "FieldsList", fields)
+        mesh_field.setAsBackgroundMesh(mn)
+        gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+        gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+        gmsh.option.setNumber("Mesh.Algorithm", 6)
+        gmsh.model.mesh.generate(2)
+        gmsh.model.mesh.setOrder(2)
+
+        tags, coords, _ = gmsh.model.mesh.getNodes()
+        coords = coords.reshape(-1, 3)[:, :2]
+        types, _, elem_nodes = gmsh.model.mesh.getElements(2)
+        (k,) = [i for i, t in enumerate(types) if t == 9]  # 6-node triangles
+        tri = elem_nodes[k].reshape(-1, 6)
+        used, inverse = np.unique(tri, return_inverse=True)
+        index = dict(zip(tags.tolist(), range(len(tags)), strict=True))
+        p = coords[[index[t] for t in used.tolist()]].T
+        t = inverse.reshape(tri.shape).T.astype(np.int64)
+        position = dict(zip(used.tolist(), range(len(used)), strict=True))
+        owners = []
+        for j in range(len(holes) + 1):
+            nodes = set()
+            for c in (c for c in curves if owner_of[c] == j):
+                ntags, _, _ = gmsh.model.mesh.getNodes(1, c, includeBoundary=True)
+                nodes.update(position[n] for n in ntags.tolist() if n in position)
+            owners.append(np.array(sorted(nodes), dtype=np.int64))
+
+    mesh = skfem.MeshTri2(p, t)
+    # the reordering in MeshTri2 moves the nodes: map the old node numbers to the new
+    old_to_new = np.empty(p.shape[1], dtype=np.int64)
+    old_to_new[t[:3].ravel()] = mesh.t.ravel()
+    old_to_new[t[3:].ravel()] = mesh.dofs.element_dofs[3:].ravel()
+    return mesh, [old_to_new[o] for o in owners]
+
+
+# ---------------------------------------------------------------- solving
+
+
+@dataclass(frozen=True)
+class Solution:
+    """One finite-element solution: energy, forces (N, 2), torques (N,) and its mesh size."""
+
+    energy: float
+    forces: np.ndarray
+    torques: np.ndarray
+    size: float
+    dofs: int
+    basis: object = field(repr=False, compare=False)
+    u: np.ndarray = field(repr=False, compare=False)
+    owners: list = field(repr=False, compare=False)
+    holes: tuple = field(repr=False, compare=False)
+
+    def height(self, x, y):
+        """The FE height at points (x, y) of the liquid region (any matching shapes).
+
+        Each point is located in the straight-sided triangle of the mesh's vertices (every
+        liquid point is, except within the O(size^2) sliver beside the concave dish wall)
+        and mapped back through the element's quadratic map by Newton's method.
+        """
+        import skfem
+
+        mesh = self.basis.mesh
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        pts = np.vstack([x.ravel(), y.ravel()])
+        cells = skfem.MeshTri1(mesh.p, mesh.t).element_finder()(*pts)
+        mapping = self.basis.mapping
+        ref = mapping.invF(pts[:, :, None], tind=cells)
+        values = np.zeros(pts.shape[1])
+        for k in range(self.basis.Nbfun):
+            phi = np.asarray(self.basis.elem.gbasis(mapping, ref, k, tind=cells)[0])
+            values += phi[:, 0] * self.u[self.basis.element_dofs[k, cells]]
+        return values.reshape(x.shape)
+
+    def line_forces(self):
+        """Forces and torques from the contact-line integral of the stress (converges slower)."""
+        import skfem
+
+        mesh = self.basis.mesh
+        out_f, out_t = [], []
+        for k, hole in enumerate(self.holes):
+            nodes = set(self.owners[k].tolist())
+            facets = mesh.boundary_facets()
+            sel = [f for f in facets if set(mesh.facets[:, f].tolist()) <= nodes]
+            fb = skfem.FacetBasis(mesh, self.basis.elem, facets=np.array(sel), intorder=8)
+            g = fb.interpolate(self.u).grad
+            nu = fb.normals  # out of the liquid, into the particle
+            gn = g[0] * nu[0] + g[1] * nu[1]
+            sq = g[0] ** 2 + g[1] ** 2
+            tx = gn * g[0] - 0.5 * sq * nu[0]
+            ty = gn * g[1] - 0.5 * sq * nu[1]
+            x, y = fb.global_coordinates()
+            dx = fb.dx
+            fx, fy = float(np.sum(tx * dx)), float(np.sum(ty * dx))
+            cx, cy = hole.centre
+            tq = float(np.sum(((x - cx) * ty - (y - cy) * tx) * dx))
+            out_f.append((fx, fy))
+            out_t.append(tq)
+        return np.array(out_f), np.array(out_t)
+
+
+def _theta(hole: Hole, x, y):
+    """Cut-off weight and its gradient: 1 for gauge <= 1, 0 for gauge >= reach, C^2 between."""
+    eps = 1e-7
+    g = hole.gauge(x, y)
+    s = np.clip((g - 1.0) / (hole.reach - 1.0), 0.0, 1.0)
+    th = 1.0 - s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+    # gradient by central differences of the (smooth) gauge: the gauge is an analytic
+    # function of x, y away from its corners, and the step is far below the mesh size
+    gx = (hole.gauge(x + eps, y) - hole.gauge(x - eps, y)) / (2 * eps)
+    gy = (hole.gauge(x, y + eps) - hole.gauge(x, y - eps)) / (2 * eps)
+    ds = 30.0 * s * s * (1.0 - s) ** 2 / (hole.reach - 1.0)
+    return th, -ds * gx, -ds * gy
+
+
+def solve(
+    holes: Sequence[Hole], *, dish: float = 6.0, size: float = 0.05, far: float = 8.0, corner: float = 0.3
+):
+    """Solve Laplace's equation in the dish with the holes' data pinned; see the module doc.
+
+    Parameters
+    ----------
+    holes : sequence of Hole
+        The footprints with their contact-line data (lengths in the particles' unit).
+    dish : float
+        Radius of the dish wall, centred at the origin, where h = 0.
+    size : float
+        Element size on the contact lines; the far field has ``far * size``, tight arcs
+        ``corner * size``.
+
+    Returns
+    -------
+    Solution
+        Energy (1/2) int |grad h|^2 (gamma = 1), forces (N, 2), torques (N,).
+    """
+    import skfem
+    from skfem.helpers import dot, grad
+
+    if size <= 0 or far < 1 or corner <= 0:
+        raise ValueError(f"need size > 0, far >= 1, corner > 0; got {size}, {far}, {corner}")
+    for hole in holes:
+        if math.hypot(*hole.centre) + hole.extent() >= dish:
+            raise ValueError(f"hole at {hole.centre} does not fit inside the dish of radius {dish}")
+    mesh, owners = _mesh(holes, dish, size, far, corner)
+    basis = skfem.Basis(mesh, skfem.ElementTriP2(), intorder=6)
+
+    @skfem.BilinearForm
+    def laplace(u, v, _):
+        return dot(grad(u), grad(v))
+
+    K = skfem.asm(laplace, basis)
+    u = np.zeros(basis.N)
+    # every boundary node of the P2 mesh is a dof and lies on the exact curve
+    fixed = []
+    for k, hole in enumerate(holes):
+        n = owners[k]
+        u[n] = hole.data(mesh.doflocs[0, n], mesh.doflocs[1, n])
+        fixed.append(n)
+    fixed.append(owners[len(holes)])
+    D = np.unique(np.concatenate(fixed))
+    u = skfem.solve(*skfem.condense(K, x=u, D=D))
+    energy = 0.5 * float(u @ (K @ u))
+
+    # domain form of the stress integrals
+    w = basis.interpolate(u)
+    gx, gy = w.grad
+    x, y = basis.global_coordinates()
+    dx = basis.dx
+    sq = gx * gx + gy * gy
+    forces, torques = [], []
+    for hole in holes:
+        _, tx, ty = _theta(hole, x, y)
+        # (T grad theta)_j = d_j h (grad h . grad theta) - (1/2) |grad h|^2 d_j theta
+        gt = gx * tx + gy * ty
+        fx = gx * gt - 0.5 * sq * tx
+        fy = gy * gt - 0.5 * sq * ty
+        cx, cy = hole.centre
+        forces.append((float(np.sum(fx * dx)), float(np.sum(fy * dx))))
+        torques.append(float(np.sum(((x - cx) * fy - (y - cy) * fx) * dx)))
+    return Solution(
+        energy, np.array(forces), np.array(torques), size, basis.N, basis, u, owners, tuple(holes)
+    )
+
+
+# ---------------------------------------------------------------- convergence
+
+
+@dataclass(frozen=True)
+class Convergence:
+    """A refinement study: the solutions, the extrapolated values and the fitted rate."""
+
+    solutions: tuple
+    energy: float
+    rate: float
+    forces: np.ndarray
+    torques: np.ndarray
+    force_error: float
+    torque_error: float
+
+    @property
+    def error(self) -> float:
+        """Distance of the finest energy from the extrapolated one (a bound, not an estimate
+        of the extrapolated value's own error, which is smaller)."""
+        return abs(self.solutions[-1].energy - self.energy)
+
+
+def _fit(hs: np.ndarray, values: np.ndarray):
+    """Least-squares fit of values = v_inf + C h^p over p in [1, 8]; returns (v_inf, p)."""
+    best = None
+    for p in np.linspace(1.0, 8.0, 1401):
+        A = np.column_stack([np.ones_like(hs), hs**p])
+        coef, *_ = np.linalg.lstsq(A, values, rcond=None)
+        r = float(np.sum((A @ coef - values) ** 2))
+        if best is None or r < best[0]:
+            best = (r, coef[0], p)
+    return best[1], best[2]
+
+
+def _richardson(hs: np.ndarray, values: np.ndarray, p: float) -> float:
+    """Extrapolate the two finest values with the rate p."""
+    ratio = (hs[-2] / hs[-1]) ** p
+    return float(values[-1] + (values[-1] - values[-2]) / (ratio - 1.0))
+
+
+def convergence(holes: Sequence[Hole], sizes: Sequence[float], **kw) -> Convergence:
+    """Solve on each mesh size (coarse to fine), fit the energy's rate, extrapolate.
+
+    The effective mesh size of each run is dofs^(-1/2), so that unstructured meshes that
+    do not halve exactly still give a fair rate; the energy's rate p is fitted by least
+    squares over all runs, and the energy is Richardson-extrapolated from the two finest
+    runs with that rate.  Forces and torques are the finest run's, with the change from the
+    run before as their error (``force_error``, ``torque_error``: max over components).
+    """
+    sols = tuple(solve(holes, size=s, **kw) for s in sizes)
+    hs = np.array([s.dofs**-0.5 for s in sols])
+    energies = np.array([s.energy for s in sols])
+    _, p = _fit(hs, energies)
+    energy = _richardson(hs, energies, p)
+    # forces and torques converge as fast but not monotonically: no extrapolation, the
+    # finest run with the change from the one before as its error
+    last, prev = sols[-1], sols[-2]
+    force_error = float(np.max(np.abs(last.forces - prev.forces)))
+    torque_error = float(np.max(np.abs(last.torques - prev.torques)))
+    return Convergence(sols, energy, p, last.forces, last.torques, force_error, torque_error)
+
+
+def convergence_table(study: Convergence, exact: float | None = None) -> str:
+    """A Markdown table of a refinement study: size, dofs, energy, error, observed order.
+
+    The error is against ``exact`` when given, else against the extrapolated energy; the
+    order column is log(e_{k-1}/e_k) / log(h_{k-1}/h_k) with h = dofs^(-1/2).
+    """
+    ref = study.energy if exact is None else exact
+    label = "exact" if exact is not None else "extrapolated"
+    rows = [
+        f"| size | dofs | energy | error vs {label} | order |",
+        "|---|---|---|---|---|",
+    ]
+    prev = None
+    for s in study.solutions:
+        err = abs(s.energy - ref)
+        h = s.dofs**-0.5
+        order = "" if prev is None or err == 0 else f"{math.log(prev[1] / err) / math.log(prev[0] / h):.2f}"
+        rows.append(f"| {s.size:.4g} | {s.dofs} | {s.energy:.12g} | {err:.2e} | {order} |")
+        prev = (h, err)
+    rows.append(f"| extrapolated (rate {study.rate:.2f}) | | {study.energy:.12g} | | |")
+    return "\n".join(rows)
