@@ -3,8 +3,10 @@
 The interface height h is harmonic in the liquid region Omega: a disk of radius ``dish``
 (h = 0 on its wall) less the particles' footprints, on whose contact lines h is pinned to
 given data.  Nothing here comes from :mod:`capsym.meniscus`: the geometry is built from its
-exact description (circles, ellipses, rounded rectangles) with gmsh's OpenCASCADE kernel,
-the mesh is gmsh's, and the Laplace problem is assembled and solved with scikit-fem.
+exact description with gmsh's OpenCASCADE kernel (circles, ellipses, rectangles rounded by
+arcs; a polygon smoothed analytically at its corners is meshed along a spline through 2400
+of its points and every boundary node is then moved onto the exact level set by Newton's
+method), the mesh is gmsh's, and the Laplace problem is assembled and solved with scikit-fem.
 
 Discretisation
 --------------
@@ -37,6 +39,8 @@ and returns the extrapolated energy, the fitted rate and a table (``convergence_
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -52,7 +56,10 @@ __all__ = [
     "ellipse",
     "elliptic_quadrupole_data",
     "quadrupole_data",
+    "report",
     "rounded_rectangle",
+    "scene",
+    "smoothed_polygon",
     "solve",
     "undulation_data",
 ]
@@ -131,7 +138,9 @@ class Hole:
             X = ((x - cx) * c + (y - cy) * s) / a
             Y = (-(x - cx) * s + (y - cy) * c) / b
             return np.hypot(X, Y)
-        # rounded rectangle: a smooth superellipse-like gauge through its bounding box
+        if self.kind == "polygon":
+            # 1 + (signed distance-like level) / (the polygon's inradius-like scale)
+            return 1.0 + _polygon_level(self.params, x, y)[0] / self.params[0]
         hx, hy, _ = self.params
         return np.maximum(np.abs(x - cx) / hx, np.abs(y - cy) / hy)
 
@@ -147,8 +156,26 @@ class Hole:
             if angle:
                 occ.rotate([(2, tag)], cx, cy, 0.0, 0.0, 0.0, 1.0, angle)
             return tag
+        if self.kind == "polygon":
+            pts = _polygon_points(self.params, self.centre, 2400)
+            tags = [occ.addPoint(px, py, 0.0) for px, py in pts]
+            spline = occ.addSpline([*tags, tags[0]])
+            return occ.addPlaneSurface([occ.addCurveLoop([spline])])
         hx, hy, r = self.params
         return occ.addRectangle(cx - hx, cy - hy, 0.0, 2 * hx, 2 * hy, roundedRadius=r)
+
+    def snap(self, x, y):
+        """Boundary nodes moved onto the exact curve (a no-op for gmsh's exact circles and
+        ellipses; for a smoothed polygon gmsh meshes a spline through points of it)."""
+        if self.kind != "polygon":
+            return x, y
+        for _ in range(20):
+            f, gx, gy = _polygon_level(self.params, x, y)
+            g2 = gx * gx + gy * gy
+            x, y = x - f * gx / g2, y - f * gy / g2
+            if np.max(np.abs(f)) < 1e-15:
+                break
+        return x, y
 
     def spots(self) -> list[tuple[float, float]]:
         """Points of high curvature where the mesh is refined further."""
@@ -157,6 +184,9 @@ class Hole:
             a, _, angle = self.params
             c, s = math.cos(angle), math.sin(angle)
             return [(cx + a * c, cy + a * s), (cx - a * c, cy - a * s)]
+        if self.kind == "polygon":
+            v = np.asarray(self.params[2:]).reshape(-1, 2)
+            return [(float(px), float(py)) for px, py in v]
         if self.kind == "rectangle":
             hx, hy, r = self.params
             d = r * (1.0 - 1.0 / math.sqrt(2.0))
@@ -169,6 +199,9 @@ class Hole:
             return self.params[0]
         if self.kind == "ellipse":
             return self.params[0]
+        if self.kind == "polygon":
+            v = np.asarray(self.params[2:]).reshape(-1, 2) - np.asarray(self.centre)
+            return float(np.max(np.hypot(v[:, 0], v[:, 1])))
         return math.hypot(self.params[0], self.params[1])
 
 
@@ -184,6 +217,72 @@ def ellipse(centre, a: float, b: float, data: Data, angle: float = 0.0, reach: f
     return Hole(
         "ellipse", (float(centre[0]), float(centre[1])), (float(a), float(b), float(angle)), data, reach
     )
+
+
+def _polygon_parts(params):
+    v = np.asarray(params[2:]).reshape(-1, 2)
+    e = np.roll(v, -1, axis=0) - v
+    n = np.column_stack([e[:, 1], -e[:, 0]]) / np.hypot(e[:, 0], e[:, 1])[:, None]  # outward (ccw)
+    return n, np.einsum("ij,ij->i", n, v), math.sqrt(2.0) / params[1]
+
+
+def _polygon_level(params, x, y):
+    """f = (1/k) log sum_i exp(k (n_i . x - d_i)) and its gradient: f = 0 on the curve."""
+    n, d, k = _polygon_parts(params)
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    arg = k * (x[..., None] * n[:, 0] + y[..., None] * n[:, 1] - d)
+    top = arg.max(axis=-1, keepdims=True)
+    w = np.exp(arg - top)
+    total = w.sum(axis=-1)
+    w = w / total[..., None]
+    return (np.log(total) + top[..., 0]) / k, w @ n[:, 0], w @ n[:, 1]
+
+
+@functools.lru_cache(maxsize=8)
+def _polygon_points(params, centre, count):
+    """``count`` points of the smoothed polygon, equally spaced in arclength."""
+    cx, cy = centre
+
+    def on_ray(theta):
+        u, v = np.cos(theta), np.sin(theta)
+        r = np.full_like(theta, params[0])
+        for _ in range(100):  # Newton along each ray from the centre (f is convex along it)
+            f, gx, gy = _polygon_level(params, cx + r * u, cy + r * v)
+            step = f / (gx * u + gy * v)
+            r = r - step
+            if np.max(np.abs(step)) < 1e-15:
+                break
+        return cx + r * u, cy + r * v
+
+    theta = np.linspace(0.0, 2 * np.pi, 200001)
+    x, y = on_ray(theta)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
+    t = np.interp(np.linspace(0.0, s[-1], count, endpoint=False), s, theta)
+    return np.column_stack(on_ray(t))
+
+
+def smoothed_polygon(vertices, corner_radius: float, data: Data, reach: float = 1.5) -> Hole:
+    """A convex polygon (vertices counter-clockwise) smoothed analytically at its corners.
+
+    The contact line is the level set sum_i exp(k (n_i . x - d_i)) = 1 of the sides'
+    half-planes n_i . x <= d_i, k = sqrt(2) / corner_radius (a right-angled corner gets the
+    radius of curvature ``corner_radius`` at its tip).  The centre is the vertices' mean.
+    The gauge for the force weight is 1 + f / w, w the smallest distance from the centre to
+    a side, so ``reach`` 1.5 puts theta's edge at half that distance outside the curve.
+    """
+    v = np.asarray(vertices, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
+        raise ValueError(f"vertices must be (n >= 3, 2); got shape {v.shape}")
+    e = np.roll(v, -1, axis=0) - v
+    if np.any(e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1) <= 0):
+        raise ValueError("vertices must form a convex polygon, counter-clockwise")
+    if not corner_radius > 0:
+        raise ValueError(f"corner_radius must be > 0, got {corner_radius}")
+    centre = v.mean(axis=0)
+    n, d, _ = _polygon_parts((1.0, corner_radius, *v.ravel()))
+    inner = float(np.min(d - n @ centre))
+    params = (inner, float(corner_radius), *map(float, v.ravel()))
+    return Hole("polygon", (float(centre[0]), float(centre[1])), params, data, reach)
 
 
 def rounded_rectangle(
@@ -298,7 +397,13 @@ def _mesh(holes: Sequence[Hole], dish: float, size: float, far: float, corner: f
     old_to_new = np.empty(p.shape[1], dtype=np.int64)
     old_to_new[t[:3].ravel()] = mesh.t.ravel()
     old_to_new[t[3:].ravel()] = mesh.dofs.element_dofs[3:].ravel()
-    return mesh, [old_to_new[o] for o in owners]
+    owners = [old_to_new[o] for o in owners]
+    if any(h.kind == "polygon" for h in holes):
+        doflocs = mesh.doflocs.copy()
+        for hole, nodes in zip(holes, owners, strict=False):
+            doflocs[0, nodes], doflocs[1, nodes] = hole.snap(doflocs[0, nodes], doflocs[1, nodes])
+        mesh = dataclasses.replace(mesh, doflocs=doflocs)
+    return mesh, owners
 
 
 # ---------------------------------------------------------------- solving
@@ -400,6 +505,7 @@ def solve(
     Solution
         Energy (1/2) int |grad h|^2 (gamma = 1), forces (N, 2), torques (N,).
     """
+    import scipy.sparse.linalg
     import skfem
     from skfem.helpers import dot, grad
 
@@ -425,7 +531,14 @@ def solve(
         fixed.append(n)
     fixed.append(owners[len(holes)])
     D = np.unique(np.concatenate(fixed))
-    u = skfem.solve(*skfem.condense(K, x=u, D=D))
+    A, b, x, interior = skfem.condense(K, x=u, D=D)
+    # SuperLU in symmetric mode on a minimum-degree ordering of A + A^T: the matrix is SPD,
+    # so no pivoting is needed, and this is several times faster than the default ordering
+    lu = scipy.sparse.linalg.splu(
+        A.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+    )
+    u = x.copy()
+    u[interior] = lu.solve(b)
     energy = 0.5 * float(u @ (K @ u))
 
     # domain form of the stress integrals
@@ -532,3 +645,44 @@ def convergence_table(study: Convergence, exact: float | None = None) -> str:
         prev = (h, err)
     rows.append(f"| extrapolated (rate {study.rate:.2f}) | | {study.energy:.12g} | | |")
     return "\n".join(rows)
+
+
+# ---------------------------------------------------------------- the comparison scenes
+
+#: the refinement used by the comparison tests: contact-line element sizes, coarse to fine
+SIZES = (0.1, 0.05, 0.025, 0.0125)
+
+
+def scene(name: str) -> list[Hole]:
+    """The footprints of a named comparison scene (all pinned, dish radius 6, gamma = 1).
+
+    ``"rectangle"``: the rectangle |x| <= 2, |y| <= 0.5 smoothed at its corners (radius
+    0.1, ``smoothed_polygon``), with the polar quadrupole 0.1 cos 2 phi; ``"tip"`` / ``"side"``: two ellipses a = 1, b = 0.4
+    (major axes along x) at centre distance 2.5 along x / 1.2 along y, each with the
+    elliptic quadrupole 0.1 cos 2 eta; ``"rafts"``: two unit circles at (-1.3, 0), (1.3, 0)
+    with 0.05 cos 6 phi and 0.05 cos 6 (phi - 0.3).
+    """
+    if name == "rectangle":
+        corners = [(-2.0, -0.5), (2.0, -0.5), (2.0, 0.5), (-2.0, 0.5)]
+        return [smoothed_polygon(corners, 0.1, quadrupole_data(0.1, 0.0))]
+    if name in ("tip", "side"):
+        centres = [(-1.25, 0.0), (1.25, 0.0)] if name == "tip" else [(0.0, -0.6), (0.0, 0.6)]
+        return [ellipse(c, 1.0, 0.4, elliptic_quadrupole_data(0.1, c, 1.0, 0.4)) for c in centres]
+    if name == "rafts":
+        return [
+            circle((-1.3, 0.0), 1.0, undulation_data(6, 0.05, 0.0, (-1.3, 0.0)), reach=1.5),
+            circle((1.3, 0.0), 1.0, undulation_data(6, 0.05, 0.3, (1.3, 0.0)), reach=1.5),
+        ]
+    raise ValueError(f"unknown scene {name!r}: choose rectangle, tip, side or rafts")
+
+
+def report(
+    names: Sequence[str] = ("rectangle", "tip", "side", "rafts"), sizes: Sequence[float] = SIZES
+) -> str:
+    """The convergence table of each named scene, as Markdown (about 15 s a scene), e.g.
+    ``python -c "import sys; sys.path.insert(0, 'tests'); import fem_reference as f; print(f.report())"``.
+    """
+    parts = []
+    for name in names:
+        parts += [f"### {name}", "", convergence_table(convergence(scene(name), sizes)), ""]
+    return "\n".join(parts)

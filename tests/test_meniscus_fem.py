@@ -1,0 +1,227 @@
+"""capsym.meniscus against independent references: P2 finite elements and multipoles.
+
+Scenes (``fem_reference.scene``), all in a dish of radius 6 with the height pinned to 0 on
+its wall, every particle pinned, gamma = 1:
+
+1. ``rectangle``: a rounded rectangle |x| <= 2, |y| <= 0.5 (corner radius 0.1) with the
+   polar quadrupole 0.1 cos 2 phi;
+2. ``tip`` and ``side``: two ellipses a = 1, b = 0.4 at centre distance 2.5 (tip to tip)
+   and 1.2 (side to side), each with the elliptic quadrupole 0.1 cos 2 eta;
+3. ``rafts``: two unit circles at centre distance 2.6 with the undulations 0.05 cos 6 phi
+   and 0.05 cos 6 (phi - 0.3).
+
+The FE reference (tests/fem_reference.py: gmsh meshes, scikit-fem P2 elements on quadratic
+triangles, energy extrapolated over four meshes) and, for the circles, a multipole
+expansion (tests/dish_multipoles.py) share no code with the solver or each other.  The
+solver's total energy, forces and torques must agree with them to 1e-5 or better.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib.util
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("skfem", reason="the FE reference needs scikit-fem (the test extra)")
+pytest.importorskip("gmsh", reason="the FE reference needs gmsh (the test extra)")
+
+sys.path.insert(0, str(Path(__file__).parent))  # the references live beside the tests
+import dish_multipoles as dm
+import fem_reference as fr
+
+DISH = 6.0
+AGREE = 1e-5  # the agreement asked of the solver, relative to the scene's scale
+
+has_solver = importlib.util.find_spec("capsym.meniscus") is not None
+needs_solver = pytest.mark.skipif(
+    not has_solver, reason="capsym.meniscus (the general solver) is not installed"
+)
+
+
+@functools.cache
+def fe(name):
+    return fr.convergence(fr.scene(name), fr.SIZES, dish=DISH)
+
+
+@functools.cache
+def multipoles():
+    return dm.solve(
+        [-1.3 + 0j, 1.3 + 0j],
+        [1.0, 1.0],
+        [lambda p: 0.05 * np.cos(6 * p), lambda p: 0.05 * np.cos(6 * (p - 0.3))],
+        R=DISH,
+        M=40,
+    )
+
+
+def solver_particles(name):
+    """The same scene in the solver's own terms."""
+    from capsym import meniscus as m
+
+    if name == "rectangle":
+        shape = m.Polygon([(-2, -0.5), (2, -0.5), (2, 0.5), (-2, 0.5)], corner_radius=0.1)
+        return [m.Particle(shape, m.quadrupole(0.1, 0.0), free=False)]
+    if name in ("tip", "side"):
+        centres = [(-1.25, 0.0), (1.25, 0.0)] if name == "tip" else [(0.0, -0.6), (0.0, 0.6)]
+        return [
+            m.Particle(m.Ellipse(c, a=1.0, b=0.4), m.elliptic_quadrupole(0.1), free=False) for c in centres
+        ]
+    if name == "rafts":
+        return [
+            m.Particle(m.Circle((-1.3, 0.0), 1.0), m.undulation(6, 0.05), free=False),
+            m.Particle(m.Circle((1.3, 0.0), 1.0), m.undulation(6, 0.05, phase=0.3), free=False),
+        ]
+    raise ValueError(name)
+
+
+@functools.cache
+def solved(name):
+    from capsym import meniscus as m
+
+    return m.solve(solver_particles(name), container=m.Circle((0.0, 0.0), DISH), tol=1e-10)
+
+
+def compare(name, ref_energy, ref_forces, ref_torques):
+    """Relative differences of the solver from a reference: energy, forces, torques (each
+    relative to the largest magnitude in the scene)."""
+    sol = solved(name)
+    de = abs(sol.total_energy - ref_energy) / abs(ref_energy)
+    scale_f = max(float(np.max(np.abs(ref_forces))), 1e-300)
+    df = float(np.max(np.abs(np.asarray(sol.forces) - ref_forces))) / scale_f
+    scale_t = max(float(np.max(np.abs(ref_torques))), 1e-300)
+    dt = float(np.max(np.abs(np.asarray(sol.torques) - ref_torques))) / scale_t
+    return de, df, dt, sol
+
+
+# ---------------------------------------------------------------- the references agree
+
+
+@pytest.mark.slow
+def test_fe_and_multipoles_agree_on_the_rafts():
+    study, mp = fe("rafts"), multipoles()
+    assert mp.error < 1e-13  # boundary residual of the expansion
+    assert 3.5 < study.rate < 4.5
+    assert abs(study.energy - mp.energy) / mp.energy < 3e-7
+    # the finest FE run is within its own error estimate of the spectral solution
+    assert abs(study.solutions[-1].energy - mp.energy) <= 2 * study.error
+    assert np.max(np.abs(study.forces - mp.forces)) <= max(study.force_error, 1e-9)
+    assert np.max(np.abs(study.torques - mp.torques)) <= max(study.torque_error, 1e-9)
+    # the rafts repel along the line of centres here and are pushed sideways in opposite
+    # senses; the net force on the pair is only what the distant wall takes (it vanishes on
+    # an unbounded interface)
+    assert mp.forces[0, 0] < 0 < mp.forces[1, 0]
+    assert np.max(np.abs(mp.forces[0] + mp.forces[1])) < 1e-5 * np.max(np.abs(mp.forces))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["rectangle", "tip", "side"])
+def test_fe_energy_converges(name):
+    study = fe(name)
+    # P2 on quadratic triangles: O(dofs^-2) for smooth boundaries; the rounded corners'
+    # jumps in curvature do not spoil it at these sizes (graded refinement there)
+    assert 3.2 < study.rate < 6.0, study.rate
+    assert study.error / study.energy < 1e-6
+
+
+@pytest.mark.slow
+def test_fe_symmetries():
+    # a centred rectangle with an aligned quadrupole feels no force or torque; the equal
+    # ellipses feel equal and opposite forces along their line of centres, no torque
+    r = fe("rectangle")
+    assert np.max(np.abs(r.forces)) <= 2 * r.force_error + 1e-9
+    assert abs(r.torques[0]) <= 2 * r.torque_error + 1e-9
+    for name, axis in (("tip", 0), ("side", 1)):
+        s = fe(name)
+        assert abs(s.forces[0, axis] + s.forces[1, axis]) <= 2 * s.force_error
+        assert abs(s.forces[0, 1 - axis]) <= 2 * s.force_error + 1e-9
+        assert np.max(np.abs(s.torques)) <= 2 * s.torque_error + 1e-9
+
+
+# ---------------------------------------------------------------- the solver against them
+
+
+@needs_solver
+def test_solver_geometry_is_the_reference_geometry():
+    """The solver's footprints are the curves the FE meshes: the polygon smoothed at its
+    corners (the level set of ``fem_reference.smoothed_polygon``), and the ellipse."""
+    from capsym import meniscus as m
+
+    hole = fr.scene("rectangle")[0]
+    pts = np.asarray(m.Polygon([(-2, -0.5), (2, -0.5), (2, 0.5), (-2, 0.5)], corner_radius=0.1).points(2000))
+    assert np.max(np.abs(fr._polygon_level(hole.params, pts[:, 0], pts[:, 1])[0])) < 1e-12
+    pts = np.asarray(m.Ellipse((1.25, 0.0), a=1.0, b=0.4).points(500))
+    assert np.max(np.abs(((pts[:, 0] - 1.25) / 1.0) ** 2 + (pts[:, 1] / 0.4) ** 2 - 1)) < 1e-12
+
+
+@needs_solver
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["rectangle", "tip", "side", "rafts"])
+def test_solver_against_fe(name):
+    study = fe(name)
+    de, df, dt, sol = compare(name, study.energy, study.forces, study.torques)
+    msg = f"{name}: energy {sol.total_energy!r} vs FE {study.energy!r}; rel. diffs E {de:.2e} F {df:.2e} T {dt:.2e}"
+    assert de < AGREE, msg
+    if name == "rectangle":  # no force, no torque by symmetry: absolute bounds
+        assert np.max(np.abs(sol.forces)) < 1e-8, msg
+        assert np.max(np.abs(sol.torques)) < 1e-8, msg
+        return
+    assert df < AGREE, msg
+    if name == "rafts":
+        assert dt < AGREE, msg
+    else:  # the ellipses' torques vanish by symmetry
+        assert np.max(np.abs(sol.torques)) < 1e-8, msg
+
+
+@needs_solver
+@pytest.mark.slow
+def test_solver_against_multipoles_on_the_rafts():
+    mp = multipoles()
+    de, df, dt, sol = compare("rafts", mp.energy, mp.forces, mp.torques)
+    msg = f"energy {sol.total_energy!r} vs {mp.energy!r}; rel. diffs E {de:.2e} F {df:.2e} T {dt:.2e}"
+    assert max(de, df, dt) < 1e-8, msg
+
+
+def height_points(near):
+    """Points around both tip-to-tip ellipses, on rays of the elliptic angle, at gauges
+    (x'/a)^2 + (y'/b)^2 = g^2 either near the contact line or away from it."""
+    gauges = (1.002, 1.005, 1.01, 1.03, 1.06, 1.1) if near else (1.3, 1.6, 2.0, 3.0)
+    eta = np.linspace(0.1, 2 * math.pi, 13)
+    pts = []
+    for cx in (-1.25, 1.25):
+        for g in gauges:
+            pts += [(cx + g * np.cos(eta)), g * 0.4 * np.sin(eta)]
+    x, y = np.concatenate(pts[0::2]), np.concatenate(pts[1::2])
+    inside = np.min([h.gauge(x, y) for h in fr.scene("tip")], axis=0) >= min(gauges) - 1e-12
+    return x[inside], y[inside]
+
+
+def height_differences(near):
+    """|solver - FE| and the FE's own change between its two finest meshes, at the points."""
+    sol, study = solved("tip"), fe("tip")
+    x, y = height_points(near)
+    fine, coarse = study.solutions[-1].height(x, y), study.solutions[-2].height(x, y)
+    return np.abs(np.asarray(sol.height(x, y)) - fine), np.abs(fine - coarse)
+
+
+@needs_solver
+@pytest.mark.slow
+def test_solver_heights_against_fe():
+    diff, fe_change = height_differences(near=False)
+    assert np.max(diff - 3 * fe_change) < 1e-7, np.max(diff)
+
+
+@needs_solver
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="Solution.height loses accuracy near a contact line (measured: 1e-3 at gauge 1.002, "
+    "4e-4 at 1.03, 4e-5 at 1.06 on heights ~0.04; the FE's own change there is < 4e-7)",
+)
+def test_solver_heights_near_the_contact_line():
+    diff, fe_change = height_differences(near=True)
+    assert np.max(diff - 3 * fe_change) < 1e-6, np.max(diff)
