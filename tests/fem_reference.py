@@ -164,6 +164,17 @@ class Hole:
         hx, hy, r = self.params
         return occ.addRectangle(cx - hx, cy - hy, 0.0, 2 * hx, 2 * hy, roundedRadius=r)
 
+    def distance(self, x, y):
+        """Signed distance from the contact line to first order: level / |grad level|."""
+        if self.kind == "polygon":
+            f, gx, gy = _polygon_level(self.params, x, y)
+            return f / np.hypot(gx, gy)
+        eps = 1e-6
+        g = self.gauge(x, y) - 1.0
+        gx = (self.gauge(x + eps, y) - self.gauge(x - eps, y)) / (2 * eps)
+        gy = (self.gauge(x, y + eps) - self.gauge(x, y - eps)) / (2 * eps)
+        return g / np.hypot(gx, gy)
+
     def snap(self, x, y):
         """Boundary nodes moved onto the exact curve (a no-op for gmsh's exact circles and
         ellipses; for a smoothed polygon gmsh meshes a spline through points of it)."""
@@ -357,12 +368,14 @@ def _mesh(holes: Sequence[Hole], dish: float, size: float, far: float, corner: f
         mesh_field.setNumber(thr, "DistMin", 0.05)
         mesh_field.setNumber(thr, "DistMax", 0.05 + (far - 1.0) * 0.25)
         fields.append(thr)
-        # graded refinement towards the strongly curved spots (corner arcs, ellipse tips)
+        # graded refinement towards the strongly curved spots (corner arcs, ellipse tips):
+        # size * (corner + 5 d) within d < (1 - corner) / 5, so every size is proportional to
+        # ``size`` and the meshes form one family
         for hole in holes:
             for sx, sy in hole.spots():
                 me = mesh_field.add("MathEval")
                 mesh_field.setString(
-                    me, "F", f"{corner * size!r} + 0.25 * Sqrt((x - ({sx!r}))^2 + (y - ({sy!r}))^2)"
+                    me, "F", f"{size!r} * ({corner!r} + 5 * Sqrt((x - ({sx!r}))^2 + (y - ({sy!r}))^2))"
                 )
                 fields.append(me)
         mn = mesh_field.add("Min")
@@ -435,7 +448,7 @@ class Solution:
         mesh = self.basis.mesh
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         pts = np.vstack([x.ravel(), y.ravel()])
-        cells = skfem.MeshTri1(mesh.p, mesh.t).element_finder()(*pts)
+        cells = skfem.MeshTri1(mesh.doflocs[:, : mesh.nvertices], mesh.t).element_finder()(*pts)
         mapping = self.basis.mapping
         ref = mapping.invF(pts[:, :, None], tind=cells)
         values = np.zeros(pts.shape[1])
@@ -443,6 +456,24 @@ class Solution:
             phi = np.asarray(self.basis.elem.gbasis(mapping, ref, k, tind=cells)[0])
             values += phi[:, 0] * self.u[self.basis.element_dofs[k, cells]]
         return values.reshape(x.shape)
+
+    def geometry_error(self) -> float:
+        """Largest distance of the curved contact-line edges from the exact curves, sampled at
+        a quarter and three quarters along each edge (the nodes themselves lie on them)."""
+        mesh = self.basis.mesh
+        nv = mesh.nvertices
+        worst = 0.0
+        for k, hole in enumerate(self.holes):
+            nodes = set(self.owners[k].tolist())
+            for f in mesh.boundary_facets():
+                a, b = mesh.facets[:, f]
+                if a not in nodes or b not in nodes:
+                    continue
+                p0, p1, pm = mesh.doflocs[:, a], mesh.doflocs[:, b], mesh.doflocs[:, nv + f]
+                for t in (0.25, 0.75):
+                    x, y = p0 * (1 - t) * (1 - 2 * t) + pm * 4 * t * (1 - t) + p1 * t * (2 * t - 1)
+                    worst = max(worst, abs(hole.distance(x, y)))
+        return worst
 
     def line_forces(self):
         """Forces and torques from the contact-line integral of the stress (converges slower)."""

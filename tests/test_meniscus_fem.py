@@ -48,15 +48,23 @@ def fe(name):
     return fr.convergence(fr.scene(name), fr.SIZES, dish=DISH)
 
 
+RAFT_DATA = (lambda p: 0.05 * np.cos(6 * p), lambda p: 0.05 * np.cos(6 * (p - 0.3)))
+
+
 @functools.cache
-def multipoles():
+def multipoles(which=(0, 1)):
+    """The rafts (or one of them, alone in the dish) by the multipole expansion."""
+    centres = (-1.3 + 0j, 1.3 + 0j)
     return dm.solve(
-        [-1.3 + 0j, 1.3 + 0j],
-        [1.0, 1.0],
-        [lambda p: 0.05 * np.cos(6 * p), lambda p: 0.05 * np.cos(6 * (p - 0.3))],
-        R=DISH,
-        M=40,
+        [centres[k] for k in which], [1.0] * len(which), [RAFT_DATA[k] for k in which], R=DISH, M=40
     )
+
+
+@functools.cache
+def fe_single(name):
+    """The first particle of a two-ellipse scene alone in the dish (the second's energy is
+    the same by the mirror symmetry x -> -x or y -> -y, which maps its data to itself)."""
+    return fr.convergence(fr.scene(name)[:1], fr.SIZES, dish=DISH)
 
 
 def solver_particles(name):
@@ -80,10 +88,18 @@ def solver_particles(name):
 
 
 @functools.cache
-def solved(name):
+def solved(name, which=None):
     from capsym import meniscus as m
 
-    return m.solve(solver_particles(name), container=m.Circle((0.0, 0.0), DISH), tol=1e-10)
+    particles = solver_particles(name)
+    if which is not None:
+        particles = [particles[which]]
+    return m.solve(particles, container=m.Circle((0.0, 0.0), DISH), tol=1e-10)
+
+
+def dish_interaction(name):
+    """The solver's interaction energy in the dish: the pair's total less each alone there."""
+    return solved(name).total_energy - solved(name, 0).total_energy - solved(name, 1).total_energy
 
 
 def compare(name, ref_energy, ref_forces, ref_torques):
@@ -122,10 +138,12 @@ def test_fe_and_multipoles_agree_on_the_rafts():
 @pytest.mark.parametrize("name", ["rectangle", "tip", "side"])
 def test_fe_energy_converges(name):
     study = fe(name)
-    # P2 on quadratic triangles: O(dofs^-2) for smooth boundaries; the rounded corners'
-    # jumps in curvature do not spoil it at these sizes (graded refinement there)
-    assert 3.2 < study.rate < 6.0, study.rate
+    # P2 on quadratic triangles: O(dofs^-2), with graded refinement at the corners and tips
+    assert 3.5 < study.rate < 4.5, study.rate
     assert study.error / study.energy < 1e-6
+    # the curved edges stay within O(size^3) of the exact contact lines
+    geometry = [s.geometry_error() for s in study.solutions]
+    assert geometry[-1] < 1e-6 and geometry[-2] / geometry[-1] > 5, geometry
 
 
 @pytest.mark.slow
@@ -184,6 +202,25 @@ def test_solver_against_multipoles_on_the_rafts():
     de, df, dt, sol = compare("rafts", mp.energy, mp.forces, mp.torques)
     msg = f"energy {sol.total_energy!r} vs {mp.energy!r}; rel. diffs E {de:.2e} F {df:.2e} T {dt:.2e}"
     assert max(de, df, dt) < 1e-8, msg
+
+
+@needs_solver
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["tip", "side"])
+def test_solver_interaction_energy_against_fe(name):
+    """E_pair - E_1 - E_2, each in the dish: a few per cent of the total, so a sharper test."""
+    pair, single = fe(name), fe_single(name)
+    ref = pair.energy - 2 * single.energy
+    bound = pair.error + 2 * single.error  # the finest runs' distances from extrapolation
+    got = dish_interaction(name)
+    assert abs(got - ref) < max(AGREE * abs(ref), bound), (name, got, ref, bound)
+
+
+@needs_solver
+def test_solver_interaction_energy_against_multipoles():
+    ref = multipoles().energy - multipoles((0,)).energy - multipoles((1,)).energy
+    got = dish_interaction("rafts")
+    assert abs(got - ref) < 1e-9 * abs(ref), (got, ref)
 
 
 def height_points(near):
