@@ -14,9 +14,12 @@ Quadratic (P2) Lagrange elements on quadratic (isoparametric) triangles: gmsh pl
 boundary edge's middle node on the exact curve, so the discrete boundary interpolates the
 curve with an O(size^3) error and the energy converges as O(size^4) for smooth data.  The
 contact-line data are interpolated at the boundary nodes (vertices and middle nodes), all of
-which lie on the exact curve.  Mesh sizes are proportional to one parameter ``size``: the
-element size on the contact lines, growing to ``far * size`` away from them, with an extra
-refinement ``corner`` on strongly curved arcs (rounded corners, ellipse tips).
+which lie on the exact curve (``Solution.geometry_error`` measures how far the curved edges
+stray between nodes: 3e-7 at the finest meshes for ellipses and the smoothed rectangle,
+1e-10 for circles).  All mesh sizes are proportional to one parameter ``size``, the element
+size on the contact lines: it grows to ``far * size`` away from them and falls to
+``corner * size`` at strongly curved spots (corners, ellipse tips), so the meshes of a
+refinement study form one family.  The linear systems (SPD) are solved directly.
 
 What is computed (gamma = 1, lengths in the particles' unit)
 ------------------------------------------------------------
@@ -32,8 +35,9 @@ What is computed (gamma = 1, lengths in the particles' unit)
   carried rigidly with the particle, F = -dE/dX and the torque is -dE/dpsi (checked against
   finite differences of these energies in the tests).
 
-``convergence`` runs a sequence of meshes, fits E(size) = E_inf + C size^p by least squares
-and returns the extrapolated energy, the fitted rate and a table (``convergence_table``).
+``convergence`` runs a sequence of meshes, fits E(h) = E_inf + C h^p by least squares
+(h = dofs^(-1/2)) and returns the extrapolated energy and the fitted rate;
+``convergence_table`` prints a study, ``report`` the tables of the comparison scenes.
 """
 
 from __future__ import annotations

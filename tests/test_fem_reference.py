@@ -142,18 +142,14 @@ def rafts(phase2=0.3, shift=(0.0, 0.0)):
 @pytest.mark.slow
 def test_stress_force_and_torque_are_minus_energy_derivatives():
     """F = -dE/dX and torque = -dE/dpsi with the data carried rigidly (own FE energies)."""
-    size, step = 0.025, 0.02
+    size, step = 0.025, 0.01
     base = fr.solve(rafts(), size=size)
-    # force on raft 2: remeshed energies at +-step, central difference with a Richardson step
+    # force on raft 2: remeshed energies at +-step (truncation ~ step^2, remeshing noise
+    # ~ 1e-9 / step: both ~ 1e-4 of the force)
     for j in range(2):
-        diffs = []
-        for s in (step, step / 2):
-            e = [
-                fr.solve(rafts(shift=tuple(sgn * s * (i == j) for i in range(2))), size=size).energy
-                for sgn in (1, -1)
-            ]
-            diffs.append(-(e[0] - e[1]) / (2 * s))
-        fd = (4 * diffs[1] - diffs[0]) / 3
+        shift = [tuple(sgn * step * (i == j) for i in range(2)) for sgn in (1, -1)]
+        e = [fr.solve(rafts(shift=d), size=size).energy for d in shift]
+        fd = -(e[0] - e[1]) / (2 * step)
         assert abs(fd - base.forces[1, j]) < 2e-3 * np.max(np.abs(base.forces)), (j, fd, base.forces[1, j])
     # torque on raft 2: rotating a circle moves only its data, so one mesh serves
     e = []

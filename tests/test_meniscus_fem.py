@@ -217,6 +217,27 @@ def test_solver_interaction_energy_against_fe(name):
 
 
 @needs_solver
+@pytest.mark.slow
+@pytest.mark.parametrize(("gap", "M"), [(0.1, 80), (0.01, 160)])
+def test_solver_near_contact_against_multipoles(gap, M):
+    """The rafts at gaps of a tenth and a hundredth of their radius, where the multipole
+    expansion needs many terms (its residual says how many suffice)."""
+    from capsym import meniscus as m
+
+    d = 1 + gap / 2
+    mp = dm.solve([-d + 0j, d + 0j], [1.0, 1.0], list(RAFT_DATA), R=DISH, M=M)
+    assert mp.error < 1e-7
+    particles = [
+        m.Particle(m.Circle((-d, 0.0), 1.0), m.undulation(6, 0.05), free=False),
+        m.Particle(m.Circle((d, 0.0), 1.0), m.undulation(6, 0.05, phase=0.3), free=False),
+    ]
+    sol = m.solve(particles, container=m.Circle((0.0, 0.0), DISH), tol=1e-10)
+    assert abs(sol.total_energy - mp.energy) < 1e-9 * mp.energy, (sol.total_energy, mp.energy)
+    assert np.max(np.abs(np.asarray(sol.forces) - mp.forces)) < 1e-8 * np.max(np.abs(mp.forces))
+    assert np.max(np.abs(np.asarray(sol.torques) - mp.torques)) < 1e-8 * np.max(np.abs(mp.torques))
+
+
+@needs_solver
 def test_solver_interaction_energy_against_multipoles():
     ref = multipoles().energy - multipoles((0,)).energy - multipoles((1,)).energy
     got = dish_interaction("rafts")
