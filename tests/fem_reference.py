@@ -59,6 +59,7 @@ __all__ = [
     "convergence_table",
     "ellipse",
     "elliptic_quadrupole_data",
+    "polygon_level",
     "quadrupole_data",
     "report",
     "rounded_rectangle",
@@ -144,7 +145,7 @@ class Hole:
             return np.hypot(X, Y)
         if self.kind == "polygon":
             # 1 + (signed distance-like level) / (the polygon's inradius-like scale)
-            return 1.0 + _polygon_level(self.params, x, y)[0] / self.params[0]
+            return 1.0 + polygon_level(self.params, x, y)[0] / self.params[0]
         hx, hy, _ = self.params
         return np.maximum(np.abs(x - cx) / hx, np.abs(y - cy) / hy)
 
@@ -171,7 +172,7 @@ class Hole:
     def distance(self, x, y):
         """Signed distance from the contact line to first order: level / |grad level|."""
         if self.kind == "polygon":
-            f, gx, gy = _polygon_level(self.params, x, y)
+            f, gx, gy = polygon_level(self.params, x, y)
             return f / np.hypot(gx, gy)
         eps = 1e-6
         g = self.gauge(x, y) - 1.0
@@ -185,7 +186,7 @@ class Hole:
         if self.kind != "polygon":
             return x, y
         for _ in range(20):
-            f, gx, gy = _polygon_level(self.params, x, y)
+            f, gx, gy = polygon_level(self.params, x, y)
             g2 = gx * gx + gy * gy
             x, y = x - f * gx / g2, y - f * gy / g2
             if np.max(np.abs(f)) < 1e-15:
@@ -241,7 +242,7 @@ def _polygon_parts(params):
     return n, np.einsum("ij,ij->i", n, v), math.sqrt(2.0) / params[1]
 
 
-def _polygon_level(params, x, y):
+def polygon_level(params, x, y):
     """f = (1/k) log sum_i exp(k (n_i . x - d_i)) and its gradient: f = 0 on the curve."""
     n, d, k = _polygon_parts(params)
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
@@ -262,7 +263,7 @@ def _polygon_points(params, centre, count):
         u, v = np.cos(theta), np.sin(theta)
         r = np.full_like(theta, params[0])
         for _ in range(100):  # Newton along each ray from the centre (f is convex along it)
-            f, gx, gy = _polygon_level(params, cx + r * u, cy + r * v)
+            f, gx, gy = polygon_level(params, cx + r * u, cy + r * v)
             step = f / (gx * u + gy * v)
             r = r - step
             if np.max(np.abs(step)) < 1e-15:

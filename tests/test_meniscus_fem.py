@@ -3,17 +3,21 @@
 Scenes (``fem_reference.scene``), all in a dish of radius 6 with the height pinned to 0 on
 its wall, every particle pinned, gamma = 1:
 
-1. ``rectangle``: a rounded rectangle |x| <= 2, |y| <= 0.5 (corner radius 0.1) with the
-   polar quadrupole 0.1 cos 2 phi;
+1. ``rectangle``: the rectangle |x| <= 2, |y| <= 0.5 with its corners smoothed as the
+   solver's ``Polygon`` smooths them (the level set sum_i exp(k (n_i . x - d_i)) = 1,
+   k = sqrt(2) / 0.1; the test checks that the solver's points lie on it), with the polar
+   quadrupole 0.1 cos 2 phi;
 2. ``tip`` and ``side``: two ellipses a = 1, b = 0.4 at centre distance 2.5 (tip to tip)
    and 1.2 (side to side), each with the elliptic quadrupole 0.1 cos 2 eta;
 3. ``rafts``: two unit circles at centre distance 2.6 with the undulations 0.05 cos 6 phi
-   and 0.05 cos 6 (phi - 0.3).
+   and 0.05 cos 6 (phi - 0.3); also at gaps 0.1 and 0.01 (multipoles only).
 
 The FE reference (tests/fem_reference.py: gmsh meshes, scikit-fem P2 elements on quadratic
 triangles, energy extrapolated over four meshes) and, for the circles, a multipole
 expansion (tests/dish_multipoles.py) share no code with the solver or each other.  The
-solver's total energy, forces and torques must agree with them to 1e-5 or better.
+solver's total energy, forces, torques and interaction energies in the dish must agree with
+them to 1e-5 or better (to 1e-9 against the multipoles), and its heights away from the
+contact lines to 1e-7; near a contact line its heights are known to be off (strict xfail).
 """
 
 from __future__ import annotations
@@ -171,7 +175,7 @@ def test_solver_geometry_is_the_reference_geometry():
 
     hole = fr.scene("rectangle")[0]
     pts = np.asarray(m.Polygon([(-2, -0.5), (2, -0.5), (2, 0.5), (-2, 0.5)], corner_radius=0.1).points(2000))
-    assert np.max(np.abs(fr._polygon_level(hole.params, pts[:, 0], pts[:, 1])[0])) < 1e-12
+    assert np.max(np.abs(fr.polygon_level(hole.params, pts[:, 0], pts[:, 1])[0])) < 1e-12
     pts = np.asarray(m.Ellipse((1.25, 0.0), a=1.0, b=0.4).points(500))
     assert np.max(np.abs(((pts[:, 0] - 1.25) / 1.0) ** 2 + (pts[:, 1] / 0.4) ** 2 - 1)) < 1e-12
 
