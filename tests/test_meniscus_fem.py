@@ -287,3 +287,49 @@ def test_solver_heights_against_fe():
 def test_solver_heights_near_the_contact_line():
     diff, fe_change = height_differences(near=True)
     assert np.max(diff - 3 * fe_change) < 1e-6, np.max(diff)
+
+
+def eccentric_disk(d, a, h0, R):
+    """Exact energy of h = h0 on |z - d| = a, h = 0 on |z| = R: pi h0^2 / arccosh(u),
+    u = (R^2 + a^2 - d^2) / (2 a R) (derived and checked in tests/test_fem_reference.py),
+    and the force -dE/dd along x."""
+    u = (R * R + a * a - d * d) / (2 * a * R)
+    energy = math.pi * h0**2 / math.acosh(u)
+    force = -math.pi * h0**2 * d / (a * R * math.sqrt(u * u - 1) * math.acosh(u) ** 2)
+    return energy, force
+
+
+@needs_solver
+@pytest.mark.slow
+def test_solver_mean_height_in_the_dish_against_fe():
+    """A disk pinned at a mean height with a quadrupole on top: the logarithmic mode (net
+    flux into the wall) beside a multipole."""
+    from capsym import meniscus as m
+
+    q = fr.quadrupole_data(0.05, 0.0, (2.0, 0.0))
+    study = fr.convergence([fr.circle((2.0, 0.0), 1.0, lambda x, y: 0.1 + q(x, y), reach=1.8)], fr.SIZES[:3])
+    # a callable of the circle's parameter, its polar angle about the centre
+    particle = m.Particle(m.Circle((2.0, 0.0), 1.0), lambda t: 0.1 + 0.05 * np.cos(2 * t), free=False)
+    sol = m.solve([particle], container=m.Circle((0.0, 0.0), DISH), tol=1e-10)
+    assert abs(sol.total_energy - study.energy) < AGREE * study.energy
+    assert np.max(np.abs(np.asarray(sol.forces) - study.forces)) < AGREE * abs(study.forces[0, 0])
+
+
+@needs_solver
+@pytest.mark.xfail(
+    strict=True,
+    raises=RuntimeError,
+    reason="solve() fails on a disk pinned at a constant height in the dish: 'GMRES did not "
+    "converge (relative residual 4.2e-05)' off centre; centred, it runs for minutes and takes "
+    "over 12 GB (not run here)",
+)
+def test_solver_constant_height_against_exact():
+    from capsym import meniscus as m
+
+    energy, force = eccentric_disk(2.0, 1.0, 0.1, DISH)
+    particle = m.Particle(
+        m.Circle((2.0, 0.0), 1.0), lambda t: np.full_like(np.asarray(t, float), 0.1), free=False
+    )
+    sol = m.solve([particle], container=m.Circle((0.0, 0.0), DISH), tol=1e-10)
+    assert abs(sol.total_energy - energy) < 1e-9 * energy
+    assert abs(sol.forces[0][0] - force) < 1e-8 * abs(force)
