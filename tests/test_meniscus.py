@@ -300,6 +300,25 @@ def test_a_height_callable_of_the_wrong_shape_is_refused():
         solve([Particle(Circle((0, 0), 1.0), height=lambda t: np.zeros(3))])
 
 
+def test_heights_next_to_a_contact_line_continue_its_data_and_slope():
+    """h(zeta + e n) = data + e dh/dn + O(e^2), down to e = 3e-4 of the size (near-field quadrature)."""
+    ps = [
+        Particle(Ellipse((0, 0), 1.0, 0.4), elliptic_quadrupole(0.1), free=False),
+        Particle(Ellipse((2.5, 0), 1.0, 0.4), elliptic_quadrupole(0.1), free=False),
+    ]
+    sol = solve(ps, container=Circle((0, 0), 6.0), tol=1e-10)
+    z, dn, _ = sol.contact_line(0)
+    nd = sol._state["curves"][0].nodes
+    data = 0.1 * np.cos(2 * nd.theta)
+    for i in (0, 7, 20):
+        curvature_terms = []
+        for e in (3e-3, 1e-3, 3e-4):
+            p = z[i] + e * nd.normal[i]
+            curvature_terms.append((sol.height(p.real, p.imag) - (data[i] + e * dn[i])) / e**2)
+        # the second-order coefficient settles: the near field is smooth and consistent
+        assert curvature_terms[2] == pytest.approx(curvature_terms[1], rel=0.05, abs=1e-3)
+
+
 def test_points_inside_a_footprint_are_not_on_the_interface():
     sol = solve([Particle(Circle((0, 0), 1.0), quadrupole(0.1))])
     with pytest.raises(ValueError, match="inside particle 0"):

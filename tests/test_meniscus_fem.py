@@ -281,8 +281,11 @@ def test_solver_heights_against_fe():
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="Solution.height loses accuracy near a contact line (measured: 1e-3 at gauge 1.002, "
-    "4e-4 at 1.03, 4e-5 at 1.06 on heights ~0.04; the FE's own change there is < 4e-7)",
+    reason="near a contact line the solver and FE heights differ by up to 8e-6 on heights ~0.04 "
+    "(gauge 1.002; it was 1e-3 before the solver refined its quadrature near its curves); the "
+    "solver's heights meet its own boundary data and normal derivative to O(distance^2) "
+    "(tests/test_meniscus.py), the FE changes by 2.5e-6 between its two finest meshes there: "
+    "which side holds the rest is not settled",
 )
 def test_solver_heights_near_the_contact_line():
     diff, fe_change = height_differences(near=True)
@@ -316,20 +319,16 @@ def test_solver_mean_height_in_the_dish_against_fe():
 
 
 @needs_solver
-@pytest.mark.xfail(
-    strict=True,
-    raises=RuntimeError,
-    reason="solve() fails on a disk pinned at a constant height in the dish: 'GMRES did not "
-    "converge (relative residual 4.2e-05)' off centre; centred, it runs for minutes and takes "
-    "over 12 GB (not run here)",
-)
-def test_solver_constant_height_against_exact():
+@pytest.mark.parametrize("centre", [2.0, 0.0])
+def test_solver_constant_height_against_exact(centre):
+    """Once a runaway refinement (its own energy is exactly zero, so no relative goal was
+    ever met); now the scale of the data sets the floor."""
     from capsym import meniscus as m
 
-    energy, force = eccentric_disk(2.0, 1.0, 0.1, DISH)
+    energy, force = eccentric_disk(centre, 1.0, 0.1, DISH)
     particle = m.Particle(
-        m.Circle((2.0, 0.0), 1.0), lambda t: np.full_like(np.asarray(t, float), 0.1), free=False
+        m.Circle((centre, 0.0), 1.0), lambda t: np.full_like(np.asarray(t, float), 0.1), free=False
     )
     sol = m.solve([particle], container=m.Circle((0.0, 0.0), DISH), tol=1e-10)
     assert abs(sol.total_energy - energy) < 1e-9 * energy
-    assert abs(sol.forces[0][0] - force) < 1e-8 * abs(force)
+    assert abs(sol.forces[0][0] - force) < 1e-8 * abs(force) + 1e-15

@@ -118,11 +118,15 @@ class CurveNodes:
         return float(c[k >= 3 * self.n / 8].max(initial=0.0) / top) if top > 0 else 0.0
 
 
-def place(shape, n_base: int, bumps: list[Bump], scale: float = 1.0) -> CurveNodes:
-    """Nodes on ``shape``: n_base spread uniformly in its parameter plus the bumps, all times ``scale``."""
+def place(shape, n_base: int, bumps: list[Bump], scale: float = 1.0, n: int | None = None) -> CurveNodes:
+    """Nodes on ``shape``: n_base spread uniformly in its parameter plus the bumps, all times ``scale``.
+
+    ``n`` forces the node count (the same map, e.g. a refinement of an existing set).
+    """
     n_bumps = [b.nodes for b in bumps]
-    n = math.ceil(scale * (n_base + sum(n_bumps)))
-    n += n % 2  # even counts: the FFT derivative's Nyquist mode is dropped symmetrically
+    if n is None:
+        n = math.ceil(scale * (n_base + sum(n_bumps)))
+        n += n % 2  # even counts: the FFT derivative's Nyquist mode is dropped symmetrically
     if not bumps:
         theta, dtheta = 2 * np.pi * np.arange(n) / n, np.ones(n)
     else:

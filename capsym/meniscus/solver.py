@@ -217,26 +217,77 @@ def _points(x, y, state):
     return z
 
 
+def _upsample(values: np.ndarray, factor: int) -> np.ndarray:
+    """The trigonometric interpolant of periodic samples at ``factor`` times as many points."""
+    n = values.size
+    c = np.fft.fft(values)
+    fine = np.zeros(n * factor, complex)
+    half = n // 2
+    fine[:half] = c[:half]
+    fine[-half:] = c[-half:]
+    if n % 2 == 0:  # split the Nyquist mode between +n/2 and -n/2
+        fine[half] = fine[-half] = c[half] / 2
+    else:
+        fine[half] = c[half]
+    return np.real(np.fft.ifft(fine)) * factor
+
+
+#: targets closer to a curve than this many node spacings use that curve refined (by powers
+#: of two, at most _REFINE_MAX times) until they are this many fine spacings away
+_NEAR, _REFINE_MAX = 6.0, 1024
+
+
 def _field(state, z):
-    """(eta, F') at points z: the double layers (subtracted near their curves) and logarithms."""
-    eta = np.full(z.shape, state["at_infinity"], dtype=float)
-    deriv = np.zeros(z.shape, complex)
-    for c, sigma in zip(state["curves"], state["densities"], strict=True):
+    """(eta, F') at points z: the double layers (subtracted near their curves) and logarithms.
+
+    Targets within a few node spacings of a curve are evaluated on that curve refined
+    (the density interpolated spectrally) until they are six fine spacings away, which
+    keeps the trapezoidal rule accurate down to 1/170 of the original spacing; closer
+    still, the subtraction of the nearest node's density bounds the error by the density's
+    change over a fine spacing.
+    """
+    flat = z.reshape(-1)
+    eta = np.full(flat.shape, state["at_infinity"], dtype=float)
+    deriv = np.zeros(flat.shape, complex)
+    base, bumps, scale = state["plan"]
+    for k, (c, sigma) in enumerate(zip(state["curves"], state["densities"], strict=True)):
         nd = c.nodes
-        w = nd.zt * nd.dt / (2j * np.pi)
-        d = nd.z[None, :] - z.reshape(-1)[:, None]
-        near = np.argmin(np.abs(d), axis=1)
-        s0 = sigma[near]
-        part = ((sigma[None, :] - s0[:, None]) * w[None, :] / d).sum(axis=1)
-        eta += np.real(part + (s0 if c.kind == "container" else 0.0)).reshape(z.shape)
-        m = nd.derivative(sigma) / nd.zt
-        m0 = m[near]
-        dpart = ((m[None, :] - m0[:, None]) * w[None, :] / d).sum(axis=1)
-        deriv += (dpart + (m0 if c.kind == "container" else 0.0)).reshape(z.shape)
+        dist = np.abs(nd.z[None, :] - flat[:, None])
+        nearest = np.argmin(dist, axis=1)
+        spacings = dist[np.arange(flat.size), nearest] / (nd.speed[nearest] * nd.dt)
+        # refine each target's curve until it is _NEAR fine spacings away (powers of two)
+        factor = np.where(
+            spacings < _NEAR,
+            2.0 ** np.ceil(np.log2(_NEAR / np.maximum(spacings, _NEAR / _REFINE_MAX))),
+            1.0,
+        )
+        for f in np.unique(factor):
+            mask = factor == f
+            if f == 1:
+                nodes, density = nd, sigma
+            else:
+                nodes = place(c.shape, base[k], bumps[k], n=int(f) * nd.n)
+                density = _upsample(sigma, int(f))
+            e, g = _double_layer(nodes, density, flat[mask], inside=c.kind == "container")
+            eta[mask] += e
+            deriv[mask] += g
     for centre, coef in state["logs"]:
-        eta += coef * np.log(np.abs(z - centre))
-        deriv += coef / (z - centre)
-    return eta, deriv
+        eta += coef * np.log(np.abs(flat - centre))
+        deriv += coef / (flat - centre)
+    return eta.reshape(z.shape), deriv.reshape(z.shape)
+
+
+def _double_layer(nd: CurveNodes, sigma, targets, inside: bool):
+    """Re F and F' at targets off the curve, the nearest node's values subtracted."""
+    w = nd.zt * nd.dt / (2j * np.pi)
+    d = nd.z[None, :] - targets[:, None]
+    near = np.argmin(np.abs(d), axis=1)
+    s0 = sigma[near]
+    value = ((sigma[None, :] - s0[:, None]) * w[None, :] / d).sum(axis=1) + (s0 if inside else 0.0)
+    m = nd.derivative(sigma) / nd.zt
+    m0 = m[near]
+    slope = ((m[None, :] - m0[:, None]) * w[None, :] / d).sum(axis=1) + (m0 if inside else 0.0)
+    return np.real(value), slope
 
 
 # -- set-up ---------------------------------------------------------------------------------
@@ -425,6 +476,7 @@ def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
             tilt.setdefault(k, []).append(extra[i])
     w_inf = next((extra[i] for i, (kind, _) in enumerate(labels) if kind == "infinity"), 0.0)
     state = _finish(curves, host, iso, blocks, start, tau, logs, heave, tilt, w_inf, gamma)
+    state["plan"] = (base, bumps, scale)
     if not op.dense:  # the multipole sums' precision, relative to the particles' own fields
         state["rounding"] += FMM_PRECISION * float(np.sum(np.abs(state["self_energies"])))
     state["iterations"] = system.iterations
@@ -628,6 +680,8 @@ def _finish(curves, host, iso, blocks, start, tau, logs, dheave, dtilt, w_inf, g
     at_infinity = w_inf + sum(v["infinity"] for v in iso.values())
     return {
         "energy": gamma * e_int,
+        # gamma pi max|data|^2 per particle: an energy scale that is never zero by accident
+        "data_scale": gamma * math.pi * sum(float(np.max(np.abs(v["data"]))) ** 2 for v in iso.values()),
         "rounding": gamma * rounding * 16 * _EPS,
         "self_energies": gamma * np.array(self_energies),
         "forces": np.array(forces),
@@ -717,20 +771,25 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
         )
     curves = _curves(particles, host, container)
     base, bumps = _plan(curves, tol)
-    scale, previous = 1.0, None
+    scale, previous, changes = 1.0, None, []
     while True:
         state = _solve_once(particles, host, container, curves, base, bumps, scale, gamma)
         if previous is not None:
             change = abs(state["energy"] - previous["energy"])
             self_change = float(np.max(np.abs(state["self_energies"] - previous["self_energies"])))
             own = float(np.sum(np.abs(state["self_energies"])))
-            floor = 64 * _EPS * own
+            floor = 64 * _EPS * (own + abs(state["energy"]) + state["data_scale"])
             goal = max(tol * abs(state["energy"]), floor, state["rounding"])
             if change <= goal and self_change <= max(tol * own, floor):
                 break
-            if 1.5 * sum(state["nodes"]) > MAX_NODES:
+            changes.append(change + self_change)
+            # spectral convergence shrinks the change every round; if two rounds did not
+            # halve it, rounding or an unresolved feature has the last word: say so
+            stalled = len(changes) >= 3 and changes[-1] > 0.5 * changes[-3]
+            if stalled or 1.5 * sum(state["nodes"]) > MAX_NODES:
                 raise ValueError(
-                    f"tol={tol:g} is not reached within the node budget ({MAX_NODES}): the energy "
+                    f"tol={tol:g} is not reached ({'the refinement stalled' if stalled else 'node budget'}, "
+                    f"{MAX_NODES} nodes at most): the energy "
                     f"{state['energy']:.6g} changed by {change:.2g} (the particles' own energies by "
                     f"{self_change:.2g}) at {sum(state['nodes'])} nodes"
                 )
