@@ -249,7 +249,7 @@ def _field(state, z):
     flat = z.reshape(-1)
     eta = np.full(flat.shape, state["at_infinity"], dtype=float)
     deriv = np.zeros(flat.shape, complex)
-    base, bumps, scale = state["plan"]
+    base, bumps, _ = state["plan"]
     for k, (c, sigma) in enumerate(zip(state["curves"], state["densities"], strict=True)):
         nd = c.nodes
         dist = np.abs(nd.z[None, :] - flat[:, None])
