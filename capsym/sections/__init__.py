@@ -11,6 +11,7 @@ __all__ = ["MODULES", "PAPER", "load"]
 #: slug -> the paper's section title, in the paper's order
 PAPER = {
     "planar": "The trapping of isolated particles on planar interfaces",
+    "elongated": "Non-spherical particles",
     "curved": "Isolated particles trapped on curved interfaces",
     "pair": "Pair interaction on planar interfaces",
     "curvature_energy": "Capillary curvature energy",
@@ -24,6 +25,7 @@ PAPER = {
 #: modules of capsym.sections holding derivations, in the paper's order
 MODULES = (
     "planar",
+    "elongated",
     "curved",
     "reflections",
     "bipolar",
