@@ -104,13 +104,22 @@ def elliptic_quadrupole(x, y, *, a, b, H, angle=0.0, dps=None):
         return out[()] if out.ndim == 0 else out
     z = (xs + 1j * ys) * np.exp(-1j * turn)
     _outside(z.real, z.imag, a_arr, b_arr)
-    c = np.sqrt((a_arr - b_arr) * (a_arr + b_arr)) + 0j
-    out = amp * (((a_arr + b_arr) / (z + np.sqrt(z - c) * np.sqrt(z + c))) ** 2).real
+    out = amp * (((a_arr + b_arr) / (z + _root(z, a_arr, b_arr))) ** 2).real
     return out[()] if np.ndim(out) == 0 else out
 
 
+def _root(z, a, b):
+    """sqrt(z - c) sqrt(z + c), the branch ~ z, with z -+ c = (z -+ a) +- b^2 / (a + c): no
+    cancellation at the tips of a slender ellipse, where z - c is small."""
+    c = np.sqrt((a - b) * (a + b))
+    gap = b * b / (a + c)
+    return np.sqrt((z - a) + gap) * np.sqrt((z + a) - gap)
+
+
 def _outside(xp, yp, a, b) -> None:
-    inside = (np.asarray(xp) / a) ** 2 + (np.asarray(yp) / b) ** 2 < 1 - 1e-12
+    # points within a relative 1e-8 of the line pass (rounding in the rotation); there the
+    # formula is the field's smooth continuation
+    inside = (np.asarray(xp) / a) ** 2 + (np.asarray(yp) / b) ** 2 < 1 - 1e-8
     if np.any(inside):
         raise ValueError("(x, y) must lie on or outside the contact line: the field is the exterior one")
 
@@ -523,8 +532,7 @@ def trajectory(
 def _exterior_powers(z, centre, angle, a, b):
     """s = e^{-(w - xi0)} of an ellipse, |s| <= 1 outside, and 1/sqrt(z'^2 - c^2) e^{-i angle}."""
     zp = (z - centre) * np.exp(-1j * angle)
-    c = math.sqrt((a - b) * (a + b)) + 0j
-    root = np.sqrt(zp - c) * np.sqrt(zp + c)
+    root = _root(zp + 0j, a, b)
     return (a + b) / (zp + root), np.exp(-1j * angle) / root
 
 
