@@ -459,6 +459,57 @@ def migration_table(points: int = 10**6, seeds: int = 10) -> str:
     return recovery + "\n\n" + speed
 
 
+def elongated_table(points: int = 10**5) -> str:
+    """Elliptic-quadrupole pairs: the series against the collocation and mpmath, and speed."""
+    from capsym import elongated, pair
+
+    rows = []
+    for alpha1, alpha2 in ((0.0, 0.0), (0.3, 1.1)):
+        kw = {"a": 2.0, "b": 1.0, "H1": 0.1, "H2": 0.07, "alpha1": alpha1, "alpha2": alpha2}
+        for ratio in (3.0, 4.0, 6.0, 10.0, 20.0, 100.0):
+            r12 = ratio * kw["a"]
+            start = time.perf_counter()
+            ref, ref_err = elongated.collocation_energy(r12, **kw)
+            coll_time = time.perf_counter() - start
+            e, est = elongated.pair_energy(r12, error=True, **kw)
+            mp = float(elongated.pair_energy(r12, dps=40, **kw))
+            lead = pair.reflections_energy(r12, a=1.5, h1=0.1, h2=0.07, alpha1=alpha1, alpha2=alpha2)
+            seconds = _best(lambda r12=r12, kw=kw: elongated.pair_energy(r12, **kw), repeat=200)
+            rows.append(
+                [
+                    f"{alpha1:g}, {alpha2:g}",
+                    f"{ratio:g}",
+                    f"{abs(e - ref) / abs(ref):.1e}",
+                    f"{est / abs(ref):.1e}",
+                    f"{abs(lead - ref) / abs(ref):.1e}",
+                    f"{abs(e - mp) / abs(mp):.1e}",
+                    f"{seconds * 1e6:.0f}",
+                    f"{ref_err / abs(ref):.0e}, {coll_time * 1e3:.0f} ms",
+                ]
+            )
+    r12 = np.geomspace(4.5, 1e3, points)
+    vector = _best(lambda: elongated.pair_energy(r12, a=2.0, b=1.0, H1=0.1, H2=0.07, alpha1=0.3, alpha2=1.1))
+    table = _table(
+        [
+            "alpha1, alpha2",
+            "r12/a",
+            "series vs collocation (rel.)",
+            "estimate (rel.)",
+            "-12 pi gamma a_eff^4 ... alone (rel.)",
+            "float vs mpmath (rel.)",
+            "us per scalar call",
+            "collocation: change from half the modes, time",
+        ],
+        rows,
+    )
+    return table + (
+        f"\n\na = 2, b = 1, H1 = 0.1, H2 = 0.07; {points} separations in one vectorised call: "
+        f"{vector * 1e3:.1f} ms. The series is exact through r12^-8; its error is O(r12^-10). At r12 = 100a "
+        "the interaction is ~1e-8 of the total energy, and the collocation's rounding, not the series, "
+        "sets the difference."
+    )
+
+
 #: name -> table(points), in the order ``capsym bench`` prints them
 TABLES = {
     "check": lambda points: check_speed(),
@@ -470,6 +521,7 @@ TABLES = {
     "asymptotics": asymptotics_table,
     "electrostatics": electrostatics_table,
     "migration": migration_table,
+    "elongated": elongated_table,
 }
 
 

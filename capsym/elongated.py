@@ -251,10 +251,12 @@ def _tip_fraction_mp(qv):
 
 
 def _pair_args(r12, a, b, H1, H2, alpha1, alpha2, gamma, mp):
-    a_arr, b_arr = _shape(a, b, mp)
+    a_arr, _ = _shape(a, b, mp)
     r = _POSITIVE.validate("r12", r12, mp)
     if np.any(r <= 2 * a_arr):
-        raise ValueError("r12 must exceed 2a: the far-field series needs the particles' circumscribed circles apart")
+        raise ValueError(
+            "r12 must exceed 2a: the far-field series needs the particles' circumscribed circles apart"
+        )
     return {
         "r12": (r12, _POSITIVE),
         "a": (a, _POSITIVE),
@@ -561,7 +563,9 @@ def collocation_energy(r12, *, a, b, H1, H2, alpha1, alpha2, gamma=1.0, modes=48
     if float(r12) <= 2 * float(a):
         raise ValueError("r12 must exceed 2a")
     fine = _collocate(float(r12), float(a), float(b), float(H1), float(H2), alpha1, alpha2, gamma, modes)
-    coarse = _collocate(float(r12), float(a), float(b), float(H1), float(H2), alpha1, alpha2, gamma, modes // 2)
+    coarse = _collocate(
+        float(r12), float(a), float(b), float(H1), float(H2), alpha1, alpha2, gamma, modes // 2
+    )
     return fine, abs(fine - coarse)
 
 
@@ -619,7 +623,12 @@ def _collocate(r12, a, b, H1, H2, alpha1, alpha2, gamma, M):
         h = value_rows[k] @ solution
         rel = points[k] - centres[k]
         base = k * (2 * M + 3)
-        h = h + solution[base + 2 * M] + solution[base + 2 * M + 1] * rel.real + solution[base + 2 * M + 2] * rel.imag
+        h = (
+            h
+            + solution[base + 2 * M]
+            + solution[base + 2 * M + 1] * rel.real
+            + solution[base + 2 * M + 2] * rel.imag
+        )
         flux = flux_rows[k] @ solution
         tilt2 = solution[base + 2 * M + 1] ** 2 + solution[base + 2 * M + 2] ** 2
         total += -0.5 * gamma * (h * flux).sum() * (2 * math.pi / n) + 0.5 * gamma * math.pi * a * b * tilt2

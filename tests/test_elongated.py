@@ -41,7 +41,8 @@ def test_height_meets_the_contact_line_and_is_harmonic(a, b):
     # harmonic: a five-point Laplacian at points outside, against the size of the field
     x0, y0, s = 1.7 * a, 0.4 * a, 1e-3 * a
     lap = sum(
-        el.elliptic_quadrupole(x0 + dx, y0 + dy, a=a, b=b, H=1.0) for dx, dy in ((s, 0), (-s, 0), (0, s), (0, -s))
+        el.elliptic_quadrupole(x0 + dx, y0 + dy, a=a, b=b, H=1.0)
+        for dx, dy in ((s, 0), (-s, 0), (0, s), (0, -s))
     ) - 4 * el.elliptic_quadrupole(x0, y0, a=a, b=b, H=1.0)
     assert abs(lap / s**2) < 1e-4 / a**2
 
@@ -76,7 +77,9 @@ def test_far_field_coefficients_are_the_fourier_modes(a, b):
         r = mpmath.mpf(2.5) * a
         n = 128  # the aliased modes, (c/r)^n, are negligible
         phis = [2 * mpmath.pi * j / n for j in range(n)]
-        hs = [el.elliptic_quadrupole(r * mpmath.cos(p), r * mpmath.sin(p), a=a, b=b, H=1, dps=30) for p in phis]
+        hs = [
+            el.elliptic_quadrupole(r * mpmath.cos(p), r * mpmath.sin(p), a=a, b=b, H=1, dps=30) for p in phis
+        ]
         for mode, order in ((2, 2), (4, 4)):
             coef = 2 * sum(h * mpmath.cos(order * p) for h, p in zip(hs, phis, strict=True)) / n
             expected = float(el.far_field_amplitude(a=a, b=b, H=1.0, mode=mode))
@@ -216,8 +219,21 @@ def test_trajectory_keeps_mirror_symmetry_and_aligns_the_tips():
 
 def test_trajectory_far_field_law_and_its_correction():
     a, b, H, z = 1.0, 0.5, 1.0, 1.0
-    path = el.trajectory(1e9, r0=30.0, alpha1=0.0, alpha2=0.0, a=a, b=b, H1=H, H2=H, zeta_t=z, zeta_r=1.0,
-                         r_stop=6.0, points=2000, rtol=1e-12)
+    path = el.trajectory(
+        1e9,
+        r0=30.0,
+        alpha1=0.0,
+        alpha2=0.0,
+        a=a,
+        b=b,
+        H1=H,
+        H2=H,
+        zeta_t=z,
+        zeta_r=1.0,
+        r_stop=6.0,
+        points=2000,
+        rtol=1e-12,
+    )
     assert path.reached
 
     def law(tau, corrected):
@@ -228,7 +244,7 @@ def test_trajectory_far_field_law_and_its_correction():
         # t_c from the start of the path, then the law along it
         from scipy.optimize import brentq
 
-        tau0 = brentq(lambda s: law(s, corrected) - 30.0, 1e-3, 1e12)
+        tau0 = brentq(lambda s, c=corrected: law(s, c) - 30.0, 1e-3, 1e12)
         keep = path.r12 > 10.0
         errors[corrected] = np.max(np.abs(law(tau0 - path.t[keep], corrected) - path.r12[keep]))
     assert errors[True] < errors[False] / 10
@@ -264,12 +280,18 @@ def test_series_against_the_collocation(a, b, alpha1, alpha2):
 
 
 def test_against_the_general_meniscus_solver():
-    meniscus = pytest.importorskip("capsym.meniscus", reason="capsym.meniscus (the general solver) is not on this branch")
+    meniscus = pytest.importorskip(
+        "capsym.meniscus", reason="capsym.meniscus (the general solver) is not on this branch"
+    )
     a, b, H = 2.0, 1.0, 0.1
     for r, al1, al2 in ((8.0, 0.0, 0.0), (8.0, 0.4, -0.4), (10.0, 0.3, 1.1)):
         particles = [
-            meniscus.Particle(meniscus.Ellipse(centre=(0.0, 0.0), a=a, b=b, angle=al1), meniscus.elliptic_quadrupole(H)),
-            meniscus.Particle(meniscus.Ellipse(centre=(r, 0.0), a=a, b=b, angle=al2), meniscus.elliptic_quadrupole(H)),
+            meniscus.Particle(
+                meniscus.Ellipse(centre=(0.0, 0.0), a=a, b=b, angle=al1), meniscus.elliptic_quadrupole(H)
+            ),
+            meniscus.Particle(
+                meniscus.Ellipse(centre=(r, 0.0), a=a, b=b, angle=al2), meniscus.elliptic_quadrupole(H)
+            ),
         ]
         sol = meniscus.solve(particles, tol=1e-11)
         reference, _ = el.collocation_energy(r, a=a, b=b, H1=H, H2=H, alpha1=al1, alpha2=al2)

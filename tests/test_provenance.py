@@ -36,7 +36,9 @@ def test_labels_and_sections_exist(session, paper, key):
     r = session.derive(key)
     if r.label:
         assert f"\\label{{{r.label}}}" in paper
-    assert f"\\section{{{r.section}}}" in paper.replace("\\section{ ", "\\section{")
+    flat = paper.replace("\\section{ ", "\\section{")
+    # a section of PAPER may be a subsection of the paper's (Non-spherical particles)
+    assert f"\\section{{{r.section}}}" in flat or f"\\subsection{{{r.section}}}" in flat
     if r.subsection:
         assert f"\\subsection{{{r.subsection}}}" in paper
 

@@ -23,7 +23,7 @@ from capsym.sections._laplace import shifted_multipole
 from capsym.sections.reflections import alpha1, alpha2, r12
 
 _shape = partial(derivation, section=PAPER["elongated"])
-_pairs = partial(derivation, section=PAPER["experiments"], subsection="Elongated particles")
+_pairs = partial(derivation, section=PAPER["experiments"])
 
 b = sp.Symbol("b", positive=True)
 c = sp.Symbol("c", positive=True)
@@ -272,7 +272,11 @@ def far_field(d: Derivation):
     return d.result(
         sp.Symbol("h"),
         field,
-        symbols=_described(field, Symbol(R, "distance from the centre", "m"), Symbol(PHI, "polar angle from the major axis", "rad")),
+        symbols=_described(
+            field,
+            Symbol(R, "distance from the centre", "m"),
+            Symbol(PHI, "polar angle from the major axis", "rad"),
+        ),
         conditions=(SMALL, "r > c (the series converges outside the foci)", "terms to O(r^-6)"),
         verdict=Verdict.NOT_PRINTED,
     )
@@ -330,7 +334,9 @@ def aperture(d: Derivation):
         tip,
         rule="the rise at a tip spans |eta| < pi/4, i.e. |phi| < arctan(b/a) on the contact line",
     )
-    d.step(sp.limit(2 * sp.atan(sp.tanh(xi)), xi, sp.oo), sp.pi / 2, rule="far away the aperture opens to pi/2")
+    d.step(
+        sp.limit(2 * sp.atan(sp.tanh(xi)), xi, sp.oo), sp.pi / 2, rule="far away the aperture opens to pi/2"
+    )
     d.step(tip.subs(b, A), sp.pi / 2, rule="a circle: pi/2, rise and fall alike")
     del phi
     return d.result(
@@ -495,7 +501,11 @@ def cross_energy(d: Derivation):
         Pk = P.coeff_monomial(zeta ** (2 * k))
         energy += -2 * sp.pi * GAMMA * (2 * k) * sp.re(sp.expand_complex(Qk * Pk))
     energy = sum(
-        (term for term in sp.Add.make_args(sp.expand(energy)) if -sp.degree(term.subs(r12, 1 / t), t) >= -_ORDER),
+        (
+            term
+            for term in sp.Add.make_args(sp.expand(energy))
+            if -sp.degree(term.subs(r12, 1 / t), t) >= -_ORDER
+        ),
         sp.S.Zero,
     )
     closed = _cross_closed()
@@ -550,7 +560,9 @@ def pinning_cost(d: Derivation):
     saddle = sp.re(sp.expand_complex(P * z**2))
     d.premise(
         sp.Symbol(r"\Delta E_{pin}"),
-        sp.Symbol(r"\frac{\gamma}{2}\int_B |\nabla h_s|^2 dA + \frac{\gamma}{2}\int_\Omega |\nabla \eta|^2 dA"),
+        sp.Symbol(
+            r"\frac{\gamma}{2}\int_B |\nabla h_s|^2 dA + \frac{\gamma}{2}\int_\Omega |\nabla \eta|^2 dA"
+        ),
         rule="a free contact line of zero own height in the saddle h_s = Re[P z^2], the far interface "
         "pinned to h_s: with eta = -h_s + const on the contact line, Green's identity turns the cross "
         "term gamma int grad h_s . grad eta into gamma int_B |grad h_s|^2, which half cancels the "
@@ -564,7 +576,12 @@ def pinning_cost(d: Derivation):
     rho_, th = sp.symbols("rho theta", positive=True)
     inside = d.step(
         sp.Integral(
-            4 * (Pr**2 + Pi**2) * (A**2 * rho_**2 * sp.cos(th) ** 2 + b**2 * rho_**2 * sp.sin(th) ** 2) * A * b * rho_,
+            4
+            * (Pr**2 + Pi**2)
+            * (A**2 * rho_**2 * sp.cos(th) ** 2 + b**2 * rho_**2 * sp.sin(th) ** 2)
+            * A
+            * b
+            * rho_,
             (th, 0, 2 * sp.pi),
             (rho_, 0, 1),
         ),
@@ -583,10 +600,21 @@ def pinning_cost(d: Derivation):
         "z^2 = (c^2/2)(1 + cosh 2w) and e^{2w} = X^4 e^{-2 conj(w)}: a constant (absorbed by the "
         "particle's heave) and the decaying mode Re[(P + conj(P) X^4) e^{-2w}]",
     )
-    reflected = -(c**2) / 4 * sp.re(sp.expand_complex(D.subs(X, sp.exp(xi0)) * sp.exp(-2 * (xi + sp.I * eta))))
+    reflected = (
+        -(c**2) / 4 * sp.re(sp.expand_complex(D.subs(X, sp.exp(xi0)) * sp.exp(-2 * (xi + sp.I * eta))))
+    )
     outside = d.step(
-        sp.Integral(sp.expand(sp.diff(reflected, xi) ** 2 + sp.diff(reflected, eta) ** 2), (eta, 0, 2 * sp.pi), (xi, xi0, sp.oo)),
-        2 * sp.pi * c**4 / 16 * ((Pr + Pr * sp.exp(4 * xi0)) ** 2 + (Pi - Pi * sp.exp(4 * xi0)) ** 2) * sp.exp(-4 * xi0),
+        sp.Integral(
+            sp.expand(sp.diff(reflected, xi) ** 2 + sp.diff(reflected, eta) ** 2),
+            (eta, 0, 2 * sp.pi),
+            (xi, xi0, sp.oo),
+        ),
+        2
+        * sp.pi
+        * c**4
+        / 16
+        * ((Pr + Pr * sp.exp(4 * xi0)) ** 2 + (Pi - Pi * sp.exp(4 * xi0)) ** 2)
+        * sp.exp(-4 * xi0),
         rule="eta = -(c^2/4) Re[(P + conj(P) e^{4 xi_0}) e^{-2w}] has int |grad eta|^2 = 2 pi |D|^2 e^{-4 xi_0} c^4/16",
         by=Check.INTEGRAL,
     )
@@ -599,7 +627,8 @@ def pinning_cost(d: Derivation):
     )
     cost = sp.factor_terms(GAMMA / 2 * inside + GAMMA / 2 * 2 * sp.pi * semi)
     cost = d.step(
-        GAMMA / 2 * inside + GAMMA / 2 * outside.subs(sp.exp(4 * xi0), ((A + b) / c) ** 4).subs(c, sp.sqrt(A**2 - b**2)),
+        GAMMA / 2 * inside
+        + GAMMA / 2 * outside.subs(sp.exp(4 * xi0), ((A + b) / c) ** 4).subs(c, sp.sqrt(A**2 - b**2)),
         cost,
         rule="the two parts",
     )
@@ -615,7 +644,11 @@ def pinning_cost(d: Derivation):
         cost,
         symbols=(
             *_described(cost),
-            Symbol(Pr, "real part of the saddle's amplitude P in the particle's frame (major axis along x)", "1/m"),
+            Symbol(
+                Pr,
+                "real part of the saddle's amplitude P in the particle's frame (major axis along x)",
+                "1/m",
+            ),
             Symbol(Pi, "imaginary part of the saddle's amplitude P", "1/m"),
         ),
         conditions=(SMALL, "far interface pinned to the saddle", "particle free to shift and tilt"),
@@ -626,7 +659,9 @@ def pinning_cost(d: Derivation):
 def _pinning_in_neighbour(d: Derivation, cost: sp.Expr, own_angle, other_h, other_angle) -> sp.Expr:
     """The cost of pinning one particle in the z^2 term of its neighbour's quadrupole."""
     saddle = 3 * far_coefficient(1).subs(H, other_h) * sp.exp(2 * sp.I * (other_angle + own_angle)) / r12**4
-    return cost.subs({Pr: sp.re(sp.expand_complex(saddle)), Pi: sp.im(sp.expand_complex(saddle))}, simultaneous=True)
+    return cost.subs(
+        {Pr: sp.re(sp.expand_complex(saddle)), Pi: sp.im(sp.expand_complex(saddle))}, simultaneous=True
+    )
 
 
 def _pair_closed() -> sp.Expr:
@@ -656,7 +691,9 @@ def pair_energy(d: Derivation):
         "3 q_1 e^{2i alpha} / r_12^4 about it), O(r_12^-8); its z^3 term and the third reflection "
         "enter at O(r_12^-10) and O(r_12^-12)",
     )
-    pins = _pinning_in_neighbour(d, cost, alpha1, H2, alpha2) + _pinning_in_neighbour(d, cost, alpha2, H1, alpha1)
+    pins = _pinning_in_neighbour(d, cost, alpha1, H2, alpha2) + _pinning_in_neighbour(
+        d, cost, alpha2, H1, alpha1
+    )
     second = _pair_closed() - _cross_closed()
     beta = sp.Symbol("beta", real=True)
     d.step(
@@ -684,9 +721,15 @@ def pair_energy(d: Derivation):
 def torque(d: Derivation):
     energy = d.use("elongated.pair_energy").rhs
     value = -sp.diff(energy, alpha1)
-    leading = -24 * sp.pi * GAMMA * far_coefficient(1).subs(H, H1) * far_coefficient(1).subs(H, H2) * sp.sin(
-        2 * (alpha1 + alpha2)
-    ) / r12**4
+    leading = (
+        -24
+        * sp.pi
+        * GAMMA
+        * far_coefficient(1).subs(H, H1)
+        * far_coefficient(1).subs(H, H2)
+        * sp.sin(2 * (alpha1 + alpha2))
+        / r12**4
+    )
     t12 = sp.Symbol("t", positive=True)
     d.step(
         value.subs(r12, 1 / t12),
@@ -711,7 +754,15 @@ def mirror_torque(d: Derivation):
     mirror = {alpha1: alpha, alpha2: -alpha}
     t12 = sp.Symbol("t", positive=True)
     lead = (
-        -sp.Rational(5, 2) * sp.pi * GAMMA * H1 * H2 * (A + b) ** 4 * (A**2 - b**2) * sp.sin(2 * alpha) / r12**6
+        -sp.Rational(5, 2)
+        * sp.pi
+        * GAMMA
+        * H1
+        * H2
+        * (A + b) ** 4
+        * (A**2 - b**2)
+        * sp.sin(2 * alpha)
+        / r12**6
     )
     d.step(
         value.subs(mirror).subs(r12, 1 / t12),
@@ -725,13 +776,23 @@ def mirror_torque(d: Derivation):
     d.step(
         sp.series(E.subs(r12, 1 / t12), t12, 0, 7).removeO().subs(t12, 1 / r12),
         -12 * sp.pi * GAMMA * far_coefficient(1).subs(H, H1) * far_coefficient(1).subs(H, H2) / r12**4
-        - sp.Rational(5, 2) * sp.pi * GAMMA * H1 * H2 * (A + b) ** 4 * (A**2 - b**2) * sp.cos(2 * alpha) / r12**6,
+        - sp.Rational(5, 2)
+        * sp.pi
+        * GAMMA
+        * H1
+        * H2
+        * (A + b) ** 4
+        * (A**2 - b**2)
+        * sp.cos(2 * alpha)
+        / r12**6,
         rule="the energy along the mirror-symmetric path: lowest at alpha = 0 (tip to tip) for H_1 H_2 > 0",
     )
     return d.result(
         sp.Symbol(r"\tau_1|_{\alpha_2 = -\alpha_1}"),
         lead,
-        symbols=_described(lead, Symbol(alpha, "angle of particle 1's major axis; particle 2 at -alpha", "rad")),
+        symbols=_described(
+            lead, Symbol(alpha, "angle of particle 1's major axis; particle 2 at -alpha", "rad")
+        ),
         conditions=(SMALL, FAR, "mirror symmetric, alpha_2 = -alpha_1", "leading order, error O(r_12^-8)"),
         verdict=Verdict.NOT_PRINTED,
     )
@@ -810,7 +871,11 @@ def approach(d: Derivation):
             Symbol(k, "8 K_4 / zeta_t: 96 pi gamma q_1(H_1) q_1(H_2) / zeta_t, q_1 = H (a + b)^2/4", "m^6/s"),
             Symbol(tau, "time to contact t_c - t, t_c where the far-field law reaches r_12 = 0", "s"),
         ),
-        conditions=(FAR, "creeping flow, drag zeta_t on each particle, no hydrodynamic interaction", "tip to tip"),
+        conditions=(
+            FAR,
+            "creeping flow, drag zeta_t on each particle, no hydrodynamic interaction",
+            "tip to tip",
+        ),
         verdict=Verdict.NOT_PRINTED,
     )
 
