@@ -37,10 +37,8 @@ x, y = sp.symbols("x y", real=True)
 q = sp.Symbol("q", nonnegative=True)  # (a - b) / (a + b)
 t = sp.Symbol("t", positive=True)  # 1 / z in the far-field series
 Pr, Pi = sp.symbols("P_r P_i", real=True)  # an external saddle Re[P z^2], P = P_r + i P_i
-zeta_t = sp.Symbol("zeta_t", positive=True)
 tau = sp.Symbol("tau", positive=True)  # time to contact t_c - t
 lam = sp.Symbol("lambda", real=True)
-K4 = sp.Symbol("K_4", positive=True)
 
 _SEMI = (
     Symbol(A, "major semi-axis of the elliptic contact line", "m"),
@@ -155,7 +153,6 @@ def exterior_solution(d: Derivation):
         rule="even under z -> -z: no monopole or dipole, so the particle carries no net force and no "
         "tilt is needed (free and pinned particles alike)",
     )
-    w = sp.Symbol("w")
     d.step(
         sp.re(sp.expand_complex(H * sp.exp(2 * xi0) * sp.exp(-2 * (xi + sp.I * eta)))),
         h,
@@ -178,7 +175,6 @@ def exterior_solution(d: Derivation):
         H * A**2 / zsym**2,
         rule="a circle (b = a): the polar quadrupole h a^2 cos 2phi / r^2",
     )
-    del w
     return d.result(
         sp.Symbol("h"),
         h,
@@ -320,7 +316,6 @@ def hexadecapole(d: Derivation):
 def aperture(d: Derivation):
     h = d.use("elongated.exterior_solution").rhs
     d.step(h.subs(eta, sp.pi / 4), 0, rule="h = 0 on the hyperbolae eta = +-pi/4, +-3pi/4 (at every xi)")
-    phi = sp.Symbol("varphi", real=True)
     d.step(
         (c * sp.sinh(xi) * sp.sin(eta)) / (c * sp.cosh(xi) * sp.cos(eta)),
         sp.tanh(xi) * sp.tan(eta),
@@ -338,7 +333,6 @@ def aperture(d: Derivation):
         sp.limit(2 * sp.atan(sp.tanh(xi)), xi, sp.oo), sp.pi / 2, rule="far away the aperture opens to pi/2"
     )
     d.step(tip.subs(b, A), sp.pi / 2, rule="a circle: pi/2, rise and fall alike")
-    del phi
     return d.result(
         sp.Symbol(r"\Delta\phi_{tip}"),
         tip,
@@ -504,7 +498,7 @@ def cross_energy(d: Derivation):
         (
             term
             for term in sp.Add.make_args(sp.expand(energy))
-            if -sp.degree(term.subs(r12, 1 / t), t) >= -_ORDER
+            if -term.as_independent(r12)[1].as_base_exp()[1] <= _ORDER
         ),
         sp.S.Zero,
     )
@@ -822,8 +816,8 @@ def torque_scaling(d: Derivation):
         reason="The r_12^-6 torque is the leading torque only for mirror-symmetric pairs (alpha_2 = -alpha_1), "
         "where it is -(5 pi / 2) gamma H_1 H_2 (a + b)^4 (a^2 - b^2) sin 2 alpha_1 / r_12^6, proportional to "
         "a^2 - b^2 and zero for circles; it turns the tips together (alpha -> 0). Off that path the "
-        "orientation-dependent part of the quadrupole energy gives -24 pi gamma q_1^2 H_1 H_2 sin 2(alpha_1 + "
-        "alpha_2) / (H_1 H_2 r_12^4), which restores the mirror symmetry and dominates; both are far-field "
+        "orientation-dependent part of the quadrupole energy gives -24 pi gamma a_eff^4 H_1 H_2 sin 2(alpha_1 + "
+        "alpha_2) / r_12^4, a_eff = (a + b)/2, which restores the mirror symmetry and dominates; both are far-field "
         "(a/r_12 << 1) terms, not a near-field torque.",
     )
 
@@ -850,7 +844,6 @@ def approach(d: Derivation):
         by=Check.SERIES,
         order=(eps, 2),
     )
-    alpha = sp.Symbol("alpha", real=True)
     aligned = energy.subs({alpha1: 0, alpha2: 0})
     t12 = sp.Symbol("t", positive=True)
     series = sp.Poly(sp.series(aligned.subs(r12, 1 / t12), t12, 0, 7).removeO(), t12)
@@ -862,7 +855,6 @@ def approach(d: Derivation):
         "lambda = 5 (a^2 - b^2) = 5 c^2",
     )
     value = (6 * k * tau) ** sp.Rational(1, 6) + value_lam / (4 * (6 * k * tau) ** sp.Rational(1, 6))
-    del alpha
     return d.result(
         r12,
         value,
