@@ -218,9 +218,16 @@ def test_trajectory_keeps_mirror_symmetry_and_aligns_the_tips():
 
 
 def test_trajectory_far_field_law_and_its_correction():
+    from scipy.optimize import brentq
+
     a, b, H, z = 1.0, 0.5, 1.0, 1.0
+
+    def law(tau, corrected):
+        return el.approach_separation(tau, a=a, b=b, H1=H, H2=H, zeta_t=z, corrected=corrected)
+
+    span = brentq(lambda s: law(s, False) - 30.0, 1e-3, 1e12)
     path = el.trajectory(
-        1e9,
+        span,
         r0=30.0,
         alpha1=0.0,
         alpha2=0.0,
@@ -231,23 +238,17 @@ def test_trajectory_far_field_law_and_its_correction():
         zeta_t=z,
         zeta_r=1.0,
         r_stop=6.0,
-        points=2000,
+        points=4000,
         rtol=1e-12,
     )
-    assert path.reached
-
-    def law(tau, corrected):
-        return el.approach_separation(tau, a=a, b=b, H1=H, H2=H, zeta_t=z, corrected=corrected)
-
+    assert path.reached and np.count_nonzero(path.r12 > 10.0) > 1000
     errors = {}
     for corrected in (False, True):
         # t_c from the start of the path, then the law along it
-        from scipy.optimize import brentq
-
         tau0 = brentq(lambda s, c=corrected: law(s, c) - 30.0, 1e-3, 1e12)
         keep = path.r12 > 10.0
-        errors[corrected] = np.max(np.abs(law(tau0 - path.t[keep], corrected) - path.r12[keep]))
-    assert errors[True] < errors[False] / 10
+        errors[corrected] = np.max(np.abs(law(tau0 - path.t[keep], corrected) / path.r12[keep] - 1))
+    assert errors[True] < 2e-3 and errors[True] < errors[False] / 100
 
 
 def test_collocation_reproduces_the_exact_circle_pair():
