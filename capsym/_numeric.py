@@ -150,7 +150,7 @@ def broadcast_shape(named: dict):
         raise ValueError(f"arguments do not broadcast together: shapes {shapes}") from None
 
 
-def finite(quantity: str, out, inputs: dict | None = None):
+def finite(quantity: str, out, inputs: dict | None = None, hint: str = "rescale the units"):
     """``out`` if every value is finite, else a ResultOverflow naming ``quantity``.
 
     ``inputs`` (name -> value) lets the message give the first offending point.
@@ -176,8 +176,8 @@ def finite(quantity: str, out, inputs: dict | None = None):
             point.append(f"{k}={float(np.real(x)):.6g}")
         where = " at " + ", ".join(point)
     raise ResultOverflow(
-        f"{quantity} is not representable in float64{where}: the inputs are too large (or too"
-        " small) for this quantity; rescale the units or use dps= for mpmath"
+        f"{quantity} is not representable in float64{where}: the inputs are too large or too"
+        f" small for this quantity; {hint}"
     )
 
 
@@ -198,7 +198,8 @@ def evaluate(section: str, name: str, args: dict[str, tuple[object, Arg]], dps: 
             with np.errstate(all="ignore"):  # overflow is reported below, by name
                 out = function(*values)
         out = out[()] if np.ndim(out) == 0 else out
-        return finite(f"{section}.{name}", out, dict(zip(args, values, strict=True)))
+        inputs = dict(zip(args, values, strict=True))
+        return finite(f"{section}.{name}", out, inputs, "rescale the units, or use dps= for mpmath")
     import mpmath
 
     function = getattr(importlib.import_module(f"capsym._generated.{section}_mp"), f"{name}_mp")

@@ -229,7 +229,7 @@ def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offset
         energy = energy + 0.5 * (lin_p[0] * tp[0] + lin_p[1] * tp[1] + lin_q[0] * tq[0] + lin_q[1] * tq[1])
     else:
         # the printed dipoles (eqs. pinned_c1, pinned_c2) as a p_j; own energy, no tilt cost
-        dipole = 2 / (2 * fn.cosh(s)) ** 3
+        dipole = 2 * (q / (1 + q * q)) ** 3  # 2 (a / r12)^3, without cosh(s) overflowing
         tp = (-dipole * h2 * (c2 - s2), dipole * h1 * (c1 - s1))
         tq = (0 * tp[0], 0 * tp[1])
         diag = pi * ss_cc + pi
@@ -269,6 +269,15 @@ def _solve_bucket(s, h1, h2, alpha1, alpha2, a, free: bool, m_count: int, offset
 FAR_FIELD = 0.05
 #: a / r12 above which the series is not tried: even at order 26 it is off by > 1e-7 there
 FAR_TRY = 0.3
+#: the series takes over only where its error estimate is below this fraction of the energy
+#: (from r12 ~ 7a): there both methods agree to ~1e-15, so the switch leaves no visible step
+#: in the energy or the force, as a switch at the user's tol (1e-10: r12 ~ 4.7a) would
+SWITCH_TOL = 3e-14
+
+
+def _far_served(e, error, energy, tol):
+    """Whether the far-field series serves a point (elementwise): see SWITCH_TOL."""
+    return (e <= FAR_FIELD) | (error <= min(tol, SWITCH_TOL) * abs(energy))
 
 
 def direct_tol(e, tol):
@@ -280,9 +289,10 @@ def direct_tol(e, tol):
     away), so the tail is bounded by that fraction of ``tol``.  It costs a few modes: M
     grows as ln(1/tol).
     """
+    # floored so that ln(1/tol) stays finite far away, where a mode or two is exact anyway
     if isinstance(e, float):
-        return tol * min(1.0, 9 * e**8)
-    return tol * np.minimum(1.0, 9 * e**8)
+        return max(tol * min(1.0, 9 * e**8), 1e-290)
+    return np.maximum(tol * np.minimum(1.0, 9 * e**8), 1e-290)
 
 
 @cache
@@ -369,6 +379,11 @@ def interaction(r12, a, h1, h2, alpha1, alpha2, *, free: bool, tol: float):
     """
     if all(isinstance(x, _SCALARS) for x in (r12, a, h1, h2, alpha1, alpha2)):
         return _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol)
+    with np.errstate(over="ignore", invalid="ignore"):  # the caller reports overflow by name
+        return _array_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol)
+
+
+def _array_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
     shape, (r12, a, h1, h2, alpha1, alpha2) = _broadcast(r12, a, h1, h2, alpha1, alpha2)
     energy = np.zeros(r12.shape, np.result_type(r12, a, h1, h2, alpha1, alpha2, float))
     error, count = np.zeros(r12.shape), np.zeros(r12.shape, int)
@@ -398,7 +413,7 @@ def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
     e = (a / r12).real
     if free and e <= FAR_TRY:
         energy, error = far_field(r12, a, h1, h2, alpha1, alpha2)
-        if e <= FAR_FIELD or error <= tol * abs(energy):
+        if _far_served(e, error, energy, tol):
             return energy, float(error), 0
     s = (
         strip_half_width(r12, a)
@@ -417,7 +432,7 @@ def _far_points(energy, error, free, tol, r12, a, h1, h2, alpha1, alpha2):
     served = np.zeros(r12.size, bool)
     if tried.size:
         far, far_error = far_field(r12[tried], a[tried], h1[tried], h2[tried], alpha1[tried], alpha2[tried])
-        good = (e[tried] <= FAR_FIELD) | (far_error <= tol * np.abs(far))
+        good = _far_served(e[tried], far_error, far, tol)
         energy[tried[good]], error[tried[good]] = far[good], far_error[good]
         served[tried[good]] = True
     return served

@@ -35,9 +35,19 @@ import math
 
 import numpy as np
 
-from capsym._numeric import Arg, evaluate
+from capsym._numeric import ANGLE, ANGLE_MAX, Arg, broadcast_shape, evaluate, finite
 
-__all__ = ["energy", "force", "reflections_energy", "solve", "torque"]
+__all__ = ["MIN_GAP", "energy", "force", "reflections_energy", "solve", "torque"]
+
+#: the smallest gap (r12 - 2a) / a the exact methods accept.  The mode count grows as
+#: ln(1/tol) / (4 sqrt(gap)): 16,384 modes (a few ms) at this gap, and without bound below
+#: it.  The free energy has converged there: it changes by about 0.55 sqrt(gap) (relative
+#: 1e-3 from gap 1e-6 to contact, measured); the printed problem's energy grows as
+#: 1/sqrt(gap).  The small-slope model itself needs the gap to be large against the
+#: contact-line heights |h1| + |h2| long before this.
+MIN_GAP = 1e-6
+#: the largest r12 / a of method "paper" (the free method's far-field series has no limit)
+MAX_PAPER = 1e100
 
 _METHODS = ("free", "paper", "reflections")
 _EPS = np.finfo(float).eps
@@ -109,8 +119,8 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
         "a": (a, Arg(0.0, lo_open=True)),
         "h1": (h1, Arg()),
         "h2": (h2, Arg()),
-        "alpha1": (alpha1, Arg()),
-        "alpha2": (alpha2, Arg()),
+        "alpha1": (alpha1, ANGLE),
+        "alpha2": (alpha2, ANGLE),
         "gamma": (gamma, Arg(0.0, lo_open=True)),
     }
     energy = evaluate("reflections", "pair_energy_order4", args, dps)
@@ -118,7 +128,8 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
         return 0 * energy
     if order == 4:
         return energy
-    return _series(order, **{k: v for k, (v, _) in args.items()}, dps=dps)
+    out = _series(order, **{k: v for k, (v, _) in args.items()}, dps=dps)
+    return out if dps is not None else finite("pair.reflections_energy", out, {"r12": r12, "h1": h1, "h2": h2})
 
 
 def _series(order, *, r12, a, h1, h2, alpha1, alpha2, gamma, dps):
@@ -160,18 +171,39 @@ def _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
     if isinstance(tol, bool) or not isinstance(tol, float | int) or not 1e-15 <= tol < 1:
         raise ValueError(f"tol must be a number in [1e-15, 1); got {tol!r}")
     point = (r12, a, h1, h2, alpha1, alpha2, gamma)
-    if all(type(x) is float and math.isfinite(x) for x in point) and a > 0 and r12 > 2 * a and gamma > 0:
+    if (
+        all(type(x) is float and math.isfinite(x) for x in point)
+        and a > 0
+        and r12 - 2 * a >= MIN_GAP * a
+        and gamma > 0
+        and abs(alpha1) <= ANGLE_MAX >= abs(alpha2)
+        and (method != "paper" or r12 <= MAX_PAPER * a)
+    ):
         return (*point[:-1], np.float64(gamma))  # one valid point: the checks below, without arrays
     positive, real = Arg(0.0, lo_open=True), Arg()
     a = positive.validate("a", a, False)
     r12 = positive.validate("r12", r12, False)
-    if (r12 <= 2 * a) if np.ndim(r12) == 0 == np.ndim(a) else np.any(r12 <= 2 * a):
+    if np.any(r12 <= 2 * a):
         raise ValueError("r12 must exceed 2a: the particles overlap")
+    if method == "paper" and np.any(r12 > MAX_PAPER * a):
+        raise ValueError(
+            f"r12 / a must be <= {MAX_PAPER:g} for method='paper': its series needs e^s = r12 / a in"
+            " float64, and the interaction has underflowed to 0 long before"
+        )
+    if method != "reflections" and np.any(r12 - 2 * a < MIN_GAP * a):
+        raise ValueError(
+            f"the gap (r12 - 2a) / a must be >= MIN_GAP = {MIN_GAP:g} for the exact methods: below it"
+            " the mode count has no bound, and the free energy has converged to its contact value"
+            " within about 0.55 sqrt(gap) (relative)"
+        )
     values = [
-        real.validate(n, v, False)
-        for n, v in (("h1", h1), ("h2", h2), ("alpha1", alpha1), ("alpha2", alpha2))
+        arg.validate(n, v, False)
+        for n, v, arg in (("h1", h1, real), ("h2", h2, real), ("alpha1", alpha1, ANGLE), ("alpha2", alpha2, ANGLE))
     ]
-    return r12, a, *values, positive.validate("gamma", gamma, False)
+    gamma = positive.validate("gamma", gamma, False)
+    names = ("r12", "a", "h1", "h2", "alpha1", "alpha2", "gamma")
+    broadcast_shape(dict(zip(names, (r12, a, *values, gamma), strict=True)))
+    return r12, a, *values, gamma
 
 
 def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10):
@@ -194,10 +226,27 @@ def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     r12, a, h1, h2, alpha1, alpha2, gamma = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
     sol = bipolar.solve(r12, a, h1, h2, alpha1, alpha2, free=method == "free", tol=tol)
     g = np.broadcast_to(gamma, np.shape(sol.energy))
-    return bipolar.PairSolution(**{**vars(sol), "energy": g * sol.energy, "error": g * sol.error})
+    point = {"r12": r12, "h1": h1, "h2": h2, "gamma": gamma}
+    with np.errstate(all="ignore"):
+        energy, error = g * sol.energy, g * sol.error
+    for name in ("tilt1", "tilt2", "offset1", "offset2", "height_at_infinity", "force_balance"):
+        finite(f"pair.solve's {name}", getattr(sol, name), point)
+    energy, error = finite("pair.solve's energy", energy, point), finite("pair.solve's error", error, point)
+    return bipolar.PairSolution(**{**vars(sol), "energy": energy, "error": error})
 
 
-def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order=4):
+def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order=4, bound=True):
+    try:
+        return _interaction_unguarded(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order, bound)
+    except (OverflowError, ZeroDivisionError) as err:  # Python floats overflow by raising
+        point = {"r12": r12, "h1": h1, "h2": h2, "gamma": gamma}
+        finite("the pair interaction", np.nan, point)  # raises, naming the point
+        raise AssertionError("unreachable") from err
+
+
+def _interaction_unguarded(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order, bound):
+    from capsym import bipolar
+
     if method == "reflections":
         if (
             isinstance(order, bool)
@@ -205,12 +254,20 @@ def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order=4):
             or not 4 <= order <= _DERIVED_ORDERS
         ):
             raise ValueError(f"order must be an integer from 4 to {_DERIVED_ORDERS}; got {order!r}")
-        from capsym import bipolar
-
         e, err = bipolar.far_field(r12, a, h1, h2, alpha1, alpha2, order)
+        if bound:
+            if np.any(np.real(r12) - 2 * np.asarray(a) < MIN_GAP * np.asarray(a)):
+                raise ValueError(
+                    f"the error of the reflections is measured against the exact solution, which needs"
+                    f" the gap (r12 - 2a) / a >= MIN_GAP = {MIN_GAP:g}"
+                )
+            # The truncation error is measured against the exact free solution, not
+            # estimated from the neglected terms: near contact those terms fall so slowly
+            # (the coefficients grow as 4^k times a power of k) that no few of them bound
+            # the tail.
+            exact, exact_err, _ = bipolar.interaction(r12, a, h1, h2, alpha1, alpha2, free=True, tol=tol)
+            err = np.abs(e - exact) + exact_err
         return gamma * e, gamma * err, 0
-    from capsym import bipolar
-
     e, err, modes = bipolar.interaction(r12, a, h1, h2, alpha1, alpha2, free=method == "free", tol=tol)
     return gamma * e, gamma * err, modes
 
@@ -258,8 +315,10 @@ def energy(
     True
     """
     args = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
-    e, err, _ = _interaction(*args, method, tol, order)
-    return (e, err) if error else e
+    e, err, _ = _interaction(*args, method, tol, order, bound=error)
+    point = {"r12": args[0], "h1": args[2], "h2": args[3], "gamma": args[6]}
+    e = finite("pair.energy", e, point)
+    return (e, finite("the error estimate of pair.energy", err, point)) if error else e
 
 
 def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, order=4):
@@ -273,11 +332,14 @@ def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     step = _STEP * np.asarray(r12, dtype=float)
     e, err, modes = _interaction(r12 + 1j * step, a, h1, h2, alpha1, alpha2, gamma, method, tol, order)
     f = -np.imag(e) / step
-    if method == "reflections":
-        return f, 2 * _DERIVED_ORDERS * err / np.asarray(r12)  # d/dr12 of the neglected terms
+    point = {"r12": r12, "h1": h1, "h2": h2, "gamma": gamma}
+    f = finite("pair.force", f, point)
+    if method == "reflections":  # measured against the exact free force, as for the energy
+        exact, exact_err = force(r12, a=a, h1=h1, h2=h2, alpha1=alpha1, alpha2=alpha2, gamma=gamma, tol=tol)
+        return f, np.abs(f - exact) + exact_err
     half = np.asarray(r12) / (2 * np.asarray(a))
     ds_dr = 1 / (2 * np.asarray(a) * np.sqrt((half - 1) * (half + 1)))
-    return f, 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f)
+    return f, finite("the error estimate of pair.force", 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f), point)
 
 
 def torque(
@@ -291,6 +353,11 @@ def torque(
         alpha1 = alpha1 + 1j * _STEP
     else:
         alpha2 = alpha2 + 1j * _STEP
-    e, err, _ = _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order)
-    t = -np.imag(e) / _STEP
+    e, err, _ = _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order, bound=False)
+    t = finite("pair.torque", -np.imag(e) / _STEP, {"r12": r12, "h1": h1, "h2": h2, "gamma": gamma})
+    if method == "reflections":  # measured against the exact free torque, as for the energy
+        kw = {"a": a, "h1": h1, "h2": h2, "gamma": gamma, "tol": tol, "particle": particle}
+        angles = (np.real(alpha1), np.real(alpha2))
+        exact, exact_err = torque(r12, alpha1=angles[0], alpha2=angles[1], **kw)
+        return t, np.abs(t - exact) + exact_err
     return t, 2 * err + 4 * _EPS * np.abs(t)  # the data are linear in cos, sin 2 alpha_j
