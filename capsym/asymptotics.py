@@ -294,6 +294,9 @@ class PostParticleSolution:
     shift: float
     error: float
     residual: float
+    #: False when the multipole count reached its cap (``max_terms``) before the change fell
+    #: below ``tol``: ``error`` is then the last change, an estimate only
+    converged: bool = True
 
     def __call__(self, X, Y):
         s = self.scene
@@ -333,12 +336,20 @@ def _solve(s: dict, n: int):
     return solution[:-1], solution[-1]
 
 
-def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, max_terms=512):
+#: the cap on the multipoles about each centre: the least-squares matrix has
+#: (8n + 16) x (4n + 2) entries, 2 MB and a few seconds at n = 128 on a loaded core
+MAX_TERMS = 128
+
+
+def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, max_terms=MAX_TERMS):
     """Solve the host-plus-particle problem with the post pinned, to an estimated ``tol``.
 
     Least-squares collocation on both circles with n multipoles about each, n doubled from 8
     until the height on the boundaries and around the particle changes by less than ``tol``
-    times |h_qp| + |Rm tan psi| (a scale of the disturbance).  Scalar scene only.
+    times |h_qp| + |Rm tan psi| (a scale of the disturbance), or until n would exceed
+    ``max_terms`` (at most :data:`MAX_TERMS`); then ``converged`` is False and ``error``
+    is the last change.  A particle close to the post needs many multipoles (they converge
+    as ((L0 - Rm - a) / a)-dependent powers).  Scalar scene only.
 
     Examples
     --------
@@ -351,8 +362,8 @@ def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, ma
     if any(np.ndim(v) for v in s.values()):
         raise ValueError("reference_solution takes a scalar scene (one particle, one post)")
     s = {k: float(v) for k, v in s.items()}
-    if not tol > 0:
-        raise ValueError(f"tol must be positive; got {tol!r}")
+    tol = float(Arg(1e-15, 1.0).validate("tol", tol, False))
+    max_terms = int(Arg(8, MAX_TERMS, integer=True).validate("max_terms", max_terms, False))
     scale = abs(s["h_qp"]) + abs(s["Rm"] * math.tan(s["psi"])) or 1.0
     t = 2 * np.pi * np.arange(97) / 97
     probe = (
@@ -374,6 +385,7 @@ def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, ma
     fine = 2 * np.pi * np.arange(1001) / 1001
     on_particle = (s["L0"] + s["a"] * np.cos(fine), s["a"] * np.sin(fine))
     on_post = (s["Rm"] * np.cos(fine), s["Rm"] * np.sin(fine))
+    converged = change < tol * scale
     solution = PostParticleSolution(s, n, coefficients, float(coefficients[0]), float(shift), change, 0.0)
     z0 = host_height(s["L0"], 0.0, Rm=s["Rm"], psi=s["psi"], Hm=s["Hm"])
     line = (
@@ -386,7 +398,9 @@ def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, ma
         float(np.max(np.abs(solution(*on_particle) - line))),
         float(np.max(np.abs(solution(*on_post) - s["Hm"]))),
     )
-    return PostParticleSolution(s, n, coefficients, float(coefficients[0]), float(shift), change, misfit)
+    return PostParticleSolution(
+        s, n, coefficients, float(coefficients[0]), float(shift), change, misfit, converged
+    )
 
 
 # -- speed against error ---------------------------------------------------------------------

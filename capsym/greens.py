@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from capsym._generated import greens as _gen
-from capsym._numeric import Arg
+from capsym._numeric import Arg, broadcast_shape, finite
 
 __all__ = ["ParticleNearPost", "annulus_green", "green_terms", "particle_near_post"]
 
@@ -43,7 +43,11 @@ _FINITE = Arg()
 _POSITIVE = Arg(0.0, lo_open=True)
 _CHUNK = 2**20  # array elements per block of the remainder series
 _ROUNDING = 16 * np.finfo(float).eps  # float64 floor of heights of this size
-_N_MAX = 1025  # the adaptive solve stops here and reports its error bound
+_N_MAX = 513  # the adaptive solve stops here (a few seconds) and reports its error bound
+#: caps on the remainder series: terms per point, and terms times points per call (a few
+#: seconds of work); a ring just outside the post needs ln(1/tol) / ln(Rring/Rm) terms
+TERMS_MAX = 20_000
+WORK_MAX = 2 * 10**8
 
 
 def _scalar(name, value, arg=_POSITIVE) -> float:
@@ -90,6 +94,8 @@ def green_terms(ratio, tol, Rm, Rring) -> int:
     if scale <= tol:
         return 0
     terms = max(0, math.ceil(math.log(tol / scale) / math.log(T)) - 1)
+    if terms > TERMS_MAX:  # before counting them one by one
+        _capped(terms, 1, Rm, Rring)
     while terms > 0 and _tail_bound(T, terms - 1, Rm, Rring) <= tol:
         terms -= 1
     while _tail_bound(T, terms, Rm, Rring) > tol:
@@ -97,8 +103,19 @@ def green_terms(ratio, tol, Rm, Rring) -> int:
     return terms
 
 
+def _capped(terms: int, points: int, Rm, Rring) -> int:
+    if terms > TERMS_MAX or terms * points > WORK_MAX:
+        raise ValueError(
+            f"the Green's function needs {terms} terms at {points} points (Rring / Rm = {Rring / Rm:.6g}),"
+            f" beyond the caps of {TERMS_MAX} terms and {WORK_MAX:.0e} term-points per call: raise tol,"
+            " pass fewer points, or widen the ring"
+        )
+    return terms
+
+
 def _remainder(Lless, Lgreater, dtheta, Rm, Rring, terms):
     """sum_{n=1}^{terms} c_n cos(n dtheta), blockwise to bound memory."""
+    _capped(terms, Lless.size, Rm, Rring)
     out = np.zeros(Lless.shape)
     if terms == 0 or out.size == 0:
         return out
@@ -156,7 +173,10 @@ def annulus_green(L, theta, Lp, thetap, *, Rm, Rring, tol=1e-15, terms=None, err
 
     Returns
     -------
-    ndarray (and its error bound if ``error``); +inf where the two points coincide.
+    ndarray (and its error bound if ``error``); +inf where the two points coincide (the
+    logarithmic singularity, the one infinite value).  The remainder series is capped at
+    :data:`TERMS_MAX` terms and :data:`WORK_MAX` term-points per call: a ValueError says
+    when ``tol`` needs more (a ring just outside the post).
 
     Examples
     --------
@@ -174,10 +194,12 @@ def annulus_green(L, theta, Lp, thetap, *, Rm, Rring, tol=1e-15, terms=None, err
     inside = Arg(Rm, Rring)
     L, Lp = inside.validate("L", L, mp=False), inside.validate("Lp", Lp, mp=False)
     theta, thetap = _FINITE.validate("theta", theta, mp=False), _FINITE.validate("thetap", thetap, mp=False)
+    broadcast_shape({"L": L, "theta": theta, "Lp": Lp, "thetap": thetap})
     L, theta, Lp, thetap = np.broadcast_arrays(L, theta, Lp, thetap)
     value, bound, _ = _green_parts(L, theta, Lp, thetap, Rm, Rring, tol, terms, regular=False)
     same = (L == Lp) & (np.cos(theta - thetap) == 1)
-    value = np.where(same, np.inf, value)
+    value = np.where(same, np.inf, value)  # the source point itself: the log singularity, exactly
+    finite("annulus_green", np.where(same, 0.0, value), {"L": L, "Lp": Lp})
     if np.ndim(value) == 0:
         value, bound = float(value), float(bound)
     return (value, bound) if error else value
@@ -439,7 +461,7 @@ def particle_near_post(
         Interfacial tension (energy/length^2).
     N : int, optional
         Number of singularities on the contact line (made odd).  By default N = 17, 33, 65, ... until
-        the error bound falls below ``tol`` times the scale of the data, or N = 1025 (then
+        the error bound falls below ``tol`` times the scale of the data, or N = 513 (then
         ``error`` says how far it got).
     tol : float
         Relative tolerance on the height, against max(|h_qp|, the host's departure from its
@@ -473,7 +495,7 @@ def particle_near_post(
     Hm = _scalar("Hm", Hm, _FINITE)
     alpha = _scalar("alpha", alpha, _FINITE)
     gamma = _scalar("gamma", gamma)
-    tol = _scalar("tol", tol)
+    tol = _scalar("tol", tol, Arg(1e-15, 1.0, hi_open=True))
     L0 = _scalar("L0", L0)
     if not (Rm + a < L0 < Rring - a):
         raise ValueError(f"L0 must lie in (Rm + a, Rring - a) = ({Rm + a:g}, {Rring - a:g}); got {L0:g}")
@@ -490,7 +512,7 @@ def particle_near_post(
     scale = max(abs(h_qp), abs(slope) * (a / (L0 - a)) ** 2, 1e-300)
     args = (Rm, Rring, Hm, psi, a, L0, h_qp, alpha, gamma)
     if N is not None:
-        N = int(_scalar("N", N, Arg(5, integer=True)))
+        N = int(_scalar("N", N, Arg(5, _N_MAX, integer=True)))
         N += 1 - N % 2  # odd: no Nyquist mode
         coarse, _ = _build(*args, (N // 2) | 1, tol * scale * 1e-3, rigid)
         sol, residual = _build(*args, N, tol * scale * 1e-3, rigid)
