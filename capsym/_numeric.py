@@ -181,6 +181,10 @@ def finite(quantity: str, out, inputs: dict | None = None, hint: str = "rescale 
     )
 
 
+#: scalars within these magnitudes cannot overflow a formula of degree <= 10
+_MODERATE_LO, _MODERATE_HI = 1e-30, 1e30
+
+
 def evaluate(section: str, name: str, args: dict[str, tuple[object, Arg]], dps: int | None):
     """Validate ``args`` and evaluate the generated function ``name`` of ``section``."""
     mp = dps is not None
@@ -192,8 +196,8 @@ def evaluate(section: str, name: str, args: dict[str, tuple[object, Arg]], dps: 
         broadcast_shape(dict(zip(args, values, strict=True)))
     if not mp:
         function: Callable = getattr(importlib.import_module(f"capsym._generated.{section}"), name)
-        if scalar:
-            out = function(*values)
+        if scalar and all(_MODERATE_LO < abs(v) < _MODERATE_HI or v == 0 for v in values):
+            out = function(*values)  # moderate scalars: no overflow to silence, and no errstate cost
         else:
             with np.errstate(all="ignore"):  # overflow is reported below, by name
                 out = function(*values)

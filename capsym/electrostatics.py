@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from capsym._numeric import Arg
+from capsym._numeric import Arg, broadcast_shape, finite, real_array
 
 __all__ = ["CASES", "METHODS", "energy", "energy_terms"]
 
@@ -61,10 +61,7 @@ def _validated(case, a, psi0, qp, eps0, R, dps) -> tuple[bool, list]:
     eps0 = _POSITIVE.validate("eps0", eps0, mp)
     if _choice("case", case, CASES) == "grounded" and np.any(qp != 0):
         raise ValueError("qp must be 0 for a grounded disk; use case='charged'")
-    try:
-        radius = np.asarray(R, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise TypeError(f"R must be a real number or array of them; got {R!r}") from err
+    radius = real_array("R", R)
     if np.isnan(radius).any() or np.any(radius <= np.asarray(a, dtype=np.float64)):
         raise ValueError(f"R must be larger than the disk radius a (or inf); got R = {R!r}, a = {a!r}")
     if mp:
@@ -73,14 +70,19 @@ def _validated(case, a, psi0, qp, eps0, R, dps) -> tuple[bool, list]:
         radius = np.vectorize(mpmath.mpf, otypes=[object])(np.asarray(R, dtype=object))
         with mpmath.workdps(dps):
             return mp, [psi0 * a * a, qp, eps0, a / radius]
-    return mp, [psi0 * a * a, qp, eps0, a / radius]
+    with np.errstate(all="ignore"):  # an overflow of psi0 a^2 is reported by _run, by name
+        return mp, [psi0 * a * a, qp, eps0, a / radius]
 
 
 def _run(name: str, mp: bool, values: list, dps, width: int | None = None):
+    broadcast_shape(dict(zip(("psi0 a^2", "qp", "eps0", "a/R"), values, strict=False)))
     if not mp:
         module = importlib.import_module("capsym._generated.electrostatics")
-        out = getattr(module, name)(*values)
-        return out[()] if np.ndim(out) == 0 else out
+        with np.errstate(all="ignore"):  # overflow is reported below, by name
+            out = getattr(module, name)(*values)
+        out = out[()] if np.ndim(out) == 0 else out
+        inputs = dict(zip(("psi0 a^2", "qp", "eps0"), values, strict=False))
+        return finite(f"electrostatics.{name}", out, None if width else inputs, "rescale the units")
     import mpmath
 
     function = getattr(importlib.import_module("capsym._generated.electrostatics_mp"), f"{name}_mp")
@@ -161,7 +163,8 @@ def energy(case, *, a, psi0, qp=0.0, eps0=1.0, R=float("inf"), method="direct", 
             with mpmath.workdps(dps):
                 out = np.sum(terms, axis=-1)
         else:
-            out = np.sum(terms, axis=-1)
+            with np.errstate(all="ignore"):
+                out = finite("electrostatics.energy (sum of the terms)", np.sum(terms, axis=-1))
         return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
     # the direct value does not depend on R (> a); R still sets the shape
     values[:3] = np.broadcast_arrays(*values[:3], values[3])[:3]

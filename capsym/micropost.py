@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from capsym._numeric import Arg, evaluate
+from capsym._numeric import Arg, evaluate, finite, real_array
 
 __all__ = [
     "HostConstants",
@@ -117,7 +117,7 @@ def _validate(L, Rm, psi, Hm, Rring, lc, mp):
     Rmv = _POSITIVE.validate("Rm", Rm, mp)
     psiv = _ANGLE.validate("psi", psi, mp)
     Hmv = Arg().validate("Hm", Hm, mp)
-    lcv = np.asarray(lc, dtype=object if mp else float)
+    lcv = real_array("lc", lc, mp)
     if np.any(np.vectorize(lambda v: not (float(v) > 0))(lcv)):
         raise ValueError(f"lc must be > 0 (or math.inf for the logarithmic limit); got {lc!r}")
     if np.any(Lv < Rmv):
@@ -126,7 +126,7 @@ def _validate(L, Rm, psi, Hm, Rring, lc, mp):
     if not log and np.any(np.vectorize(lambda v: math.isinf(float(v)))(lcv)):
         raise ValueError("lc must be all finite or all math.inf")
     if log:
-        Rr = np.asarray(Rring, dtype=float)
+        Rr = real_array("Rring", Rring)
         if np.any(np.isnan(Rr)) or np.any(Rr <= Rmv):
             raise ValueError("Rring must exceed Rm")
         return Lv, Rmv, psiv, Hmv, None, None
@@ -211,7 +211,7 @@ def _exact(kind, L, Rm, psi, Hm, Rring, lc, dps):
     c = host_constants(Rm=Rm, psi=psi, Hm=Hm, Rring=Rring, lc=lc)
     x = L / lc
     xm, xr = c.xm, c.xr
-    with np.errstate(under="ignore"):
+    with np.errstate(all="ignore"):  # overflow is reported by the caller, by name
         gi, gk = np.exp(x - xr), np.exp(xm - x)
         if kind == "height":
             out = Hm + c.alpha * _di0(x, xm, xr) + c.beta * _dk0(x, xm)
@@ -235,14 +235,16 @@ def _field(kind, L, Rm, psi, Hm, Rring, lc, dps):
     Lv, Rmv, psiv, Hmv, Rrv, lcv = _validate(L, Rm, psi, Hm, Rring, lc, dps is not None)
     if lcv is None:
         if kind in ("slope", "mean"):
-            with np.errstate(divide="ignore"):
+            with np.errstate(all="ignore"):
                 value = -Rmv * np.tan(psiv) / Lv if kind == "slope" else 0.0 * Lv
-            return value[()] if np.ndim(value) == 0 else value
+            value = value[()] if np.ndim(value) == 0 else value
+            return value if dps is not None else finite(f"micropost host {kind}", value, {"L": Lv, "Rm": Rmv})
         args = {"L": (L, _POSITIVE), "Rm": (Rm, _POSITIVE), "psi": (psi, _ANGLE)}
         if kind == "height":
             args["Hm"] = (Hm, Arg())
         return evaluate("micropost", _LOG[kind], args, dps)
-    return _exact(kind, Lv, Rmv, psiv, Hmv, Rrv, lcv, dps)
+    out = _exact(kind, Lv, Rmv, psiv, Hmv, Rrv, lcv, dps)
+    return out if dps is not None else finite(f"micropost host {kind}", out, {"L": Lv, "lc": lcv})
 
 
 def host_height(L, *, Rm, psi, Hm, Rring, lc, dps=None):

@@ -185,12 +185,21 @@ def time_to_reach(L, *, L0, a, h, Rm, psi, gamma, mu, Cd, closure="pinned", dps=
 @dataclass(frozen=True)
 class Trajectory:
     """A computed path: times, distances, the time the stop distance was reached (or None),
-    and an error estimate (largest difference from a run at 1000x looser tolerance)."""
+    an error estimate (largest difference from a run at 1000x looser tolerance, plus the
+    stall bound), and the time the particle stalled (or None)."""
 
     t: np.ndarray
     L: np.ndarray
     t_stop: float | None
     error: float
+    t_stall: float | None = None
+
+
+#: a particle has stalled when the motion still to come is below this fraction of its
+#: distance: at most its speed times the remaining time and, near a stable point (the
+#: pinned closure's L*, where the rate falls with L at a rate k > 0), about speed / k, the
+#: rest of the exponential approach
+STALL = 1e-9
 
 
 def trajectory(
@@ -214,8 +223,11 @@ def trajectory(
     """Integrate dL/dt = F(L) / (mu a C_d) from L(t[0]) = L0 (scipy's solve_ivp, DOP853).
 
     ``t`` are the output times (increasing).  Integration stops at ``L_stop`` (default
-    contact with the post, Rm + a); later times are returned as NaN-free truncation (the
-    returned arrays end at the last time before the stop).
+    contact with the post, Rm + a): the returned arrays end at the last time before it.
+    It also stops when the particle stalls (:data:`STALL`; the pinned closure's particle
+    creeps towards L* for ever): the later output times then hold the stalled distance,
+    within STALL L of the true path, which ``error`` includes.  The drag mu a C_d must
+    be > 0.
 
     Examples
     --------
@@ -231,18 +243,28 @@ def trajectory(
     times = Arg().validate("t", t, False).ravel()
     if times.size < 1 or np.any(np.diff(times) <= 0):
         raise ValueError("t must be a non-empty array of increasing times")
+    a, mu, Cd, Rm, gamma = (
+        float(_POS.validate(n, v, False)) for n, v in (("a", a), ("mu", mu), ("Cd", Cd), ("Rm", Rm), ("gamma", gamma))
+    )
+    h = float(Arg().validate("h", h, False))
+    rtol = float(Arg(1e-14, 1e-3).validate("rtol", rtol, False))
     L0 = float(_POS.validate("L0", L0, False))
-    stop = float(Rm) + float(a) if L_stop is None else float(_POS.validate("L_stop", L_stop, False))
+    stop = Rm + a if L_stop is None else float(_POS.validate("L_stop", L_stop, False))
     if not stop < L0:
         raise ValueError("L0 must exceed L_stop (default Rm + a)")
-    if math.isfinite(float(lc)) and L0 > float(Rring):
+    lc_value = float(np.asarray(lc, dtype=float)) if np.ndim(lc) == 0 and lc is not None else lc
+    if isinstance(lc_value, float) and math.isfinite(lc_value) and L0 > float(Rring):
         raise ValueError("L0 must be <= Rring")
-    drag = float(mu) * float(a) * float(Cd)
+    drag = mu * a * Cd
+    if not (drag > 0 and math.isfinite(drag)):
+        raise ValueError(f"the drag mu a C_d must be a finite number > 0; got {drag!r}")
     params = {"a": a, "h": h, "Rm": Rm, "psi": psi, "gamma": gamma, "closure": _closure(closure)}
     host = {"Hm": Hm, "Rring": Rring, "lc": lc}
+    capillary_force(L0, **params, **host)  # validates the host and the force once, by name
 
-    inner = float(Rm)
-    outer = float(Rring) if math.isfinite(float(lc)) else math.inf
+    inner = Rm
+    outer = float(Rring) if isinstance(lc_value, float) and math.isfinite(lc_value) else math.inf
+    end = float(times[-1])
 
     def rate(_, y):
         # trial stages of a step may overshoot the domain; the step is then rejected or tiny
@@ -252,16 +274,27 @@ def trajectory(
     def reached(_, y):
         return y[0] - stop
 
+    def stalled(time, y):
+        # the motion still to come: at most speed x remaining time, and near a stable point
+        # (the rate falls with L at rate k) about speed / k, the exponential approach's rest
+        here = float(y[0])
+        speed = rate(time, y)[0]
+        k = -(rate(time, [here * (1 + 1e-6)])[0] - speed) / (here * 1e-6)
+        horizon = min(end - time, 1 / k) if k > 0 else end - time
+        return abs(speed) * horizon - STALL * abs(here)
+
     reached.terminal = True
+    stalled.terminal = True
+    stalled.direction = -1
 
     def run(tol):
         return solve_ivp(
             rate,
-            (times[0], times[-1]),
+            (times[0], end),
             [L0],
             method="DOP853",
             t_eval=times,
-            events=reached,
+            events=(reached, stalled),
             rtol=tol,
             atol=tol * stop,
         )
@@ -269,10 +302,23 @@ def trajectory(
     fine, coarse = run(rtol), run(min(rtol * 1000, 1e-4))
     if fine.status == -1:
         raise RuntimeError(f"the integration failed: {fine.message}")
-    n = min(fine.y.shape[1], coarse.y.shape[1])
-    error = float(np.max(np.abs(fine.y[0, :n] - coarse.y[0, :n]))) if n else 0.0
     t_stop = float(fine.t_events[0][0]) if fine.t_events[0].size else None
-    return Trajectory(fine.t, fine.y[0], t_stop, error)
+    t_stall = float(fine.t_events[1][0]) if fine.t_events[1].size and t_stop is None else None
+    out_t, out_L = fine.t, fine.y[0]
+    stall_bound = 0.0
+    if t_stall is not None:  # the particle has stopped: it holds its distance to the end
+        held = float(fine.y_events[1][0][0])
+        rest = times[times > t_stall]
+        out_t = np.concatenate([out_t[out_t <= t_stall], rest])
+        out_L = np.concatenate([out_L[: out_t.size - rest.size], np.full(rest.size, held)])
+        stall_bound = STALL * abs(held)
+    coarse_L = coarse.y[0]
+    if coarse.t_events[1].size and coarse.t_events[0].size == 0:
+        held = float(coarse.y_events[1][0][0])
+        coarse_L = np.concatenate([coarse_L, np.full(max(0, out_t.size - coarse_L.size), held)])
+    n = min(out_L.size, coarse_L.size)
+    error = float(np.max(np.abs(out_L[:n] - coarse_L[:n]))) if n else 0.0
+    return Trajectory(out_t, out_L, t_stop, error + stall_bound, t_stall)
 
 
 def pair_separation(t, *, tc, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma, mu, Cd, dps=None):
