@@ -1,13 +1,85 @@
-"""The ``capsym`` command: check, list, errata, latex, codegen, bench, migrate, fit."""
+"""The ``capsym`` command: check, list, errata, latex, codegen, bench, migrate, fit.
+
+Exit codes, the same for every command: 0 success; 1 a failed check (a derivation step,
+a stale generated file); 2 bad input or usage (an option out of range, a malformed or
+unreadable file, a plot path in a missing folder), with a one-line message on stderr and
+no traceback; 130 interrupted.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import sys
 import time
 
-__all__ = ["main"]
+__all__ = ["EXIT_FAILED", "EXIT_USAGE", "UsageError", "main"]
+
+EXIT_FAILED, EXIT_USAGE = 1, 2
+
+
+class UsageError(ValueError):
+    """Bad input or usage: reported in one line, exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its usage errors in one line (it prints the usage and a message)."""
+
+    def error(self, message):
+        raise UsageError(f"{message} (see `{self.prog} --help`)")
+
+
+def _number(kind, *, lo=-math.inf, hi=math.inf, lo_open=False):
+    """An argparse type: a finite number of ``kind`` in the stated range."""
+
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not {'an integer' if kind is int else 'a number'}: {text!r}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"must be finite; got {text!r}")
+        if value < lo or (lo_open and value == lo) or value > hi:
+            low = f"{'>' if lo_open else '>='} {lo:g}" if lo > -math.inf else ""
+            high = f"<= {hi:g}" if hi < math.inf else ""
+            raise argparse.ArgumentTypeError(f"must be {' and '.join(x for x in (low, high) if x)}; got {text!r}")
+        return value
+
+    parse.__name__ = kind.__name__  # argparse names the type in its messages
+    return parse
+
+
+_POSITIVE = _number(float, lo=0.0, lo_open=True)
+_REAL = _number(float)
+
+
+#: the figure formats matplotlib's Agg back end writes
+_FORMATS = {"png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp", "gif", "pgf", "raw", "rgba"}
+
+
+def _plot_target(path: str | None) -> None:
+    """Fail before any work if a figure could not be written there."""
+    if path is None:
+        return
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise UsageError(f"--plot: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise UsageError(f"--plot: the folder {folder} is not writable")
+    if os.path.isdir(path):
+        raise UsageError(f"--plot: {path} is a folder")
+    extension = os.path.splitext(path)[1].lstrip(".").lower()
+    if extension and extension not in _FORMATS:
+        raise UsageError(f"--plot: unknown figure format {extension!r}; use one of {', '.join(sorted(_FORMATS))}")
+
+
+def _save(fig, path: str) -> None:
+    try:
+        fig.savefig(path, dpi=120)
+    except (OSError, ValueError) as err:  # ValueError: an unknown file extension
+        raise UsageError(f"--plot: cannot write {path}: {err}") from None
 
 
 def _session(use_cache: bool):
@@ -170,20 +242,28 @@ def _bench(args) -> int:
 
 def _particle_args(p) -> None:
     """Options shared by ``migrate`` and ``fit``: SI units throughout."""
-    p.add_argument("--a", type=float, default=5e-6, help="particle radius, m (default 5e-6)")
-    p.add_argument("--gamma", type=float, default=0.05, help="interfacial tension, N/m (default 0.05)")
-    p.add_argument("--mu", type=float, default=3e-3, help="viscosity, Pa s (default 3e-3, hexadecane)")
+    p.add_argument("--a", type=_POSITIVE, default=5e-6, help="particle radius, m (default 5e-6)")
+    p.add_argument("--gamma", type=_POSITIVE, default=0.05, help="interfacial tension, N/m (default 0.05)")
+    p.add_argument("--mu", type=_POSITIVE, default=3e-3, help="viscosity, Pa s (default 3e-3, hexadecane)")
     p.add_argument(
-        "--cd", type=float, default=None, help="drag coefficient (default: Lamb's disk, 16/3 (1 + ratio))"
+        "--cd", type=_POSITIVE, default=None, help="drag coefficient (default: Lamb's disk, 16/3 (1 + ratio))"
     )
     p.add_argument(
-        "--viscosity-ratio", type=float, default=0.3, help="other fluid's viscosity / mu (default 0.3)"
+        "--viscosity-ratio",
+        type=_number(float, lo=0.0),
+        default=0.3,
+        help="other fluid's viscosity / mu (default 0.3)",
     )
-    p.add_argument("--Rm", type=float, default=1e-4, help="post radius, m (default 1e-4)")
-    p.add_argument("--psi", type=float, default=16.5, help="slope angle at the post, degrees (default 16.5)")
-    p.add_argument("--lc", type=float, default=None, help="capillary length, m (default: the log host)")
-    p.add_argument("--Rring", type=float, default=None, help="ring radius, m (needed with --lc)")
-    p.add_argument("--Hm", type=float, default=0.0, help="height at the post's edge, m (with --lc)")
+    p.add_argument("--Rm", type=_POSITIVE, default=1e-4, help="post radius, m (default 1e-4)")
+    p.add_argument(
+        "--psi",
+        type=_number(float, lo=-90.0, hi=90.0),
+        default=16.5,
+        help="slope angle at the post, degrees (default 16.5)",
+    )
+    p.add_argument("--lc", type=_POSITIVE, default=None, help="capillary length, m (default: the log host)")
+    p.add_argument("--Rring", type=_POSITIVE, default=None, help="ring radius, m (needed with --lc)")
+    p.add_argument("--Hm", type=_REAL, default=0.0, help="height at the post's edge, m (with --lc)")
     p.add_argument("--plot", metavar="PNG", help="write a figure to this file")
 
 
@@ -193,7 +273,9 @@ def _scene(args) -> dict:
     from capsym.migration import drag_coefficient
 
     if args.lc is not None and args.Rring is None:
-        raise SystemExit("capsym: --lc needs --Rring")
+        raise UsageError("--lc needs --Rring")
+    if abs(args.psi) >= 90:
+        raise UsageError(f"--psi must be strictly between -90 and 90 degrees; got {args.psi:g}")
     cd = args.cd if args.cd is not None else drag_coefficient("disk", viscosity_ratio=args.viscosity_ratio)
     return {
         "a": args.a,
@@ -214,16 +296,17 @@ def _migrate(args) -> int:
     from capsym.migration import trajectory
 
     scene = _scene(args)
+    _plot_target(args.plot)
     times = np.linspace(0.0, args.time, args.points)
     rows = {}
     for closure in ("pinned", "paper"):
-        try:
-            path = trajectory(times, L0=args.L0, h=args.h, closure=closure, **scene)
-        except ValueError as err:
-            raise SystemExit(f"capsym migrate: {err}") from None
+        path = trajectory(times, L0=args.L0, h=args.h, closure=closure, **scene)
         rows[closure] = path
         stop = "not reached" if path.t_stop is None else f"{path.t_stop:.4g} s"
-        print(f"# closure {closure}: contact with the post {stop}; integration error <= {path.error:.1e} m")
+        stall = "" if path.t_stall is None else f"; stalled at {path.t_stall:.4g} s, L = {path.L[-1]:.6g} m"
+        print(
+            f"# closure {closure}: contact with the post {stop}{stall}; integration error <= {path.error:.1e} m"
+        )
     print("t_s,L_pinned_m,L_paper_m")
     n = min(rows["pinned"].t.size, rows["paper"].t.size)
     for i in range(n):
@@ -240,27 +323,22 @@ def _migrate(args) -> int:
         ax.set(xlabel="t (s)", ylabel="L (um)", title="migration towards the post")
         ax.legend()
         fig.tight_layout()
-        fig.savefig(args.plot, dpi=120)
+        _save(fig, args.plot)
         print(f"# wrote {args.plot}")
     return 0
 
 
 def _fit(args) -> int:
-    from capsym.track import TrackError, infer, loglog_slope, read_track
+    from capsym.track import MAX_ROWS, MAX_WORK, infer, loglog_slope, read_track
     from capsym.units import to_kT
 
     scene = _scene(args)
-    try:
-        track = read_track(args.track, centre=(args.x0, args.y0))
-    except (OSError, TrackError) as err:
-        print(f"capsym fit: {err}", file=sys.stderr)
-        return 2
-    try:
-        fit = infer(track, boot=args.boot, **scene)
-        slope = loglog_slope(track)
-    except (ValueError, RuntimeError) as err:
-        print(f"capsym fit: {err}", file=sys.stderr)
-        return 2
+    _plot_target(args.plot)
+    limit = MAX_WORK // (args.boot + 1)
+    why = f" with {args.boot} bootstrap replicates (at most {MAX_WORK:.0e} point-fits; lower --boot)"
+    track = read_track(args.track, centre=(args.x0, args.y0), max_rows=limit, why=why if limit < MAX_ROWS else "")
+    fit = infer(track, boot=args.boot, **scene)
+    slope = loglog_slope(track)
     print(f"{track.source}: {track.t.size} points, L from {track.L[0]:.4g} to {track.L[-1]:.4g} m")
     print(fit.summary())
     print(f"energy dissipated along the path: {to_kT(fit.W[-1]):.3g} kT")
@@ -277,13 +355,39 @@ def _fit(args) -> int:
         right.loglog(slope.tc - track.t, track.L, ".")
         right.set(xlabel="t_c - t (s)", ylabel="L (m)", title=f"slope {slope.n:.3f}")
         fig.tight_layout()
-        fig.savefig(args.plot, dpi=120)
+        _save(fig, args.plot)
         print(f"wrote {args.plot}")
     return 0
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="capsym", description=__doc__)
+    """Run a command; every error a user can cause ends in one line on stderr and exit 2."""
+    command = "capsym"
+    try:
+        parser = _parser()
+        args = parser.parse_args(argv)
+        command = f"capsym {args.command}"
+        return args.run(args)
+    except SystemExit as done:  # --help, --version: argparse's own, successful exits
+        return done.code if isinstance(done.code, int) else 0
+    except KeyboardInterrupt:
+        print(f"{command}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # the reader of our output went away (| head)
+        sys.stderr.close()
+        return 0
+    except (ValueError, TypeError, OSError, RuntimeError, ArithmeticError, MemoryError, ImportError) as err:
+        # ValueError includes the track's TrackError, UsageError and UnicodeDecodeError;
+        # RuntimeError an integration or fit that failed on the data given
+        message = " ".join(str(err).split()) or type(err).__name__
+        if isinstance(err, OSError) and err.filename is not None:
+            message = f"{err.filename}: {err.strerror or message}"
+        print(f"{command}: {message}", file=sys.stderr)
+        return EXIT_USAGE
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="capsym", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("check", help="re-derive every result and check every step")
     p.add_argument("--json", action="store_true", help="print a JSON list instead of the table")
@@ -304,24 +408,32 @@ def main(argv: list[str] | None = None) -> int:
 
     p = sub.add_parser("bench", help="speed against error")
     p.add_argument("what", nargs="?", default="all", choices=["all", *TABLES])
-    p.add_argument("--points", type=int, default=10**6, help="points for the numeric benchmark")
+    p.add_argument(
+        "--points", type=_number(int, lo=1, hi=10**7), default=10**6, help="points for the numeric benchmark"
+    )
     p.set_defaults(run=_bench)
     p = sub.add_parser("migrate", help="a particle's path towards a micropost, under both closures")
     _particle_args(p)
-    p.add_argument("--L0", type=float, default=6e-4, help="starting distance from the post's centre, m")
-    p.add_argument("--h", type=float, default=25e-9, help="quadrupole amplitude, m (default 25e-9)")
-    p.add_argument("--time", type=float, default=600.0, help="duration, s (default 600)")
-    p.add_argument("--points", type=int, default=61, help="output times (default 61)")
+    p.add_argument("--L0", type=_POSITIVE, default=6e-4, help="starting distance from the post's centre, m")
+    p.add_argument("--h", type=_POSITIVE, default=25e-9, help="quadrupole amplitude, m (default 25e-9)")
+    p.add_argument("--time", type=_POSITIVE, default=600.0, help="duration, s (default 600)")
+    p.add_argument(
+        "--points", type=_number(int, lo=2, hi=10**5), default=61, help="output times, 2 to 1e5 (default 61)"
+    )
     p.set_defaults(run=_migrate)
     p = sub.add_parser("fit", help="infer h_p from a tracked trajectory (CSV: t,L or t,x,y)")
     p.add_argument("track", help="CSV file with a header: t and L, or t, x and y")
     _particle_args(p)
-    p.add_argument("--x0", type=float, default=0.0, help="x of the post's centre (with x,y columns)")
-    p.add_argument("--y0", type=float, default=0.0, help="y of the post's centre")
-    p.add_argument("--boot", type=int, default=100, help="bootstrap replicates for the uncertainty")
+    p.add_argument("--x0", type=_REAL, default=0.0, help="x of the post's centre (with x,y columns)")
+    p.add_argument("--y0", type=_REAL, default=0.0, help="y of the post's centre")
+    p.add_argument(
+        "--boot",
+        type=_number(int, lo=0, hi=10**4),
+        default=100,
+        help="bootstrap replicates for the uncertainty (0 to 1e4, default 100)",
+    )
     p.set_defaults(run=_fit)
-    args = parser.parse_args(argv)
-    return args.run(args)
+    return parser
 
 
 if __name__ == "__main__":

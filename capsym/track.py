@@ -19,6 +19,7 @@ Units: SI (s, m, N/m, Pa s); energies in J (see :mod:`capsym.units` for kT).
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +32,13 @@ from capsym._numeric import Arg
 __all__ = ["Fit", "Slope", "Track", "TrackError", "dissipated_energy", "infer", "loglog_slope", "read_track"]
 
 MIN_POINTS = 8
+#: the largest track read: a million rows (a few seconds of parsing and fitting at boot=0)
+MAX_ROWS = 10**6
+#: rows times (bootstrap replicates + 1) beyond which infer refuses before any work:
+#: each replicate costs a smoothing and a regression of the whole track
+MAX_WORK = 10**7
+#: the log-log fit uses at most this many points of a track
+SLOPE_POINTS = 20_000
 
 
 class TrackError(ValueError):
@@ -61,17 +69,54 @@ class Track:
         object.__setattr__(self, "L", L)
 
 
-def read_track(path, *, centre=(0.0, 0.0)) -> Track:
+def _rows(path: Path, name: str, max_rows: int = MAX_ROWS, why: str = "") -> list[list[str]]:
+    """The CSV rows of a UTF-8 text file (a byte-order mark allowed), at most max_rows + 1."""
+    if path.is_dir():
+        raise TrackError(f"{name}: is a folder, not a CSV file")
+    size = path.stat().st_size
+    if size > 64 * MAX_ROWS:  # 64 bytes a row is generous for t,x,y
+        raise TrackError(f"{name}: {size / 1e6:.0f} MB is too large; a track is at most {MAX_ROWS:,} rows")
+    data = path.read_bytes()
+    lines = data.count(b"\n") + (not data.endswith(b"\n"))
+    if lines - 1 > max_rows:  # before any parsing: a quick, sure overcount of the data rows
+        rows_here = sum(1 for line in data.splitlines()[1:] if line.strip())
+        if rows_here > max_rows:
+            raise TrackError(f"{name}: {rows_here:,} data rows, more than {max_rows:,}{why}; thin the track first")
+    nul = data.find(b"\0")
+    if nul >= 0:
+        raise TrackError(f"{name}: a binary file, not CSV text (a NUL byte at offset {nul})")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        line = data[: err.start].count(b"\n") + 1
+        raise TrackError(
+            f"{name}, row {line}: not UTF-8 text (byte 0x{data[err.start]:02x} at offset {err.start});"
+            " save the file as UTF-8"
+        ) from None
+    rows = []
+    try:
+        for row in csv.reader(io.StringIO(text, newline="")):
+            rows.append(row)
+            if len(rows) > max_rows + 1 and sum(1 for r in rows[1:] if any(c.strip() for c in r)) > max_rows:
+                raise TrackError(f"{name}: more than {max_rows:,} data rows{why}; thin the track first")
+    except csv.Error as err:
+        raise TrackError(f"{name}, row {len(rows) + 1}: {err}") from None
+    return rows
+
+
+def read_track(path, *, centre=(0.0, 0.0), max_rows: int = MAX_ROWS, why: str = "") -> Track:
     """Read a track from CSV (header ``t,L`` or ``t,x,y``; extra columns are ignored).
 
-    Raises :class:`TrackError` naming the row for a missing column, an empty or non-numeric
-    cell, a non-finite value, a non-positive distance, a time not after the previous one,
-    or too few rows.
+    The file is UTF-8 text, with or without a byte-order mark, of at most
+    :data:`MAX_ROWS` data rows (or ``max_rows``, checked before parsing; ``why`` is said
+    with it).  Raises :class:`TrackError` naming the row for a missing
+    column, an empty or non-numeric cell, a non-finite value, a non-positive distance, a
+    time not after the previous one, text that is not UTF-8, or too few rows, and for a
+    binary file or a folder.
     """
     path = Path(path)
-    with path.open(newline="") as handle:
-        rows = list(csv.reader(handle))
     name = str(path)
+    rows = _rows(path, name, min(int(max_rows), MAX_ROWS), why)
     if not rows or not any(cell.strip() for cell in rows[0]):
         raise TrackError(f"{name}, row 1: no header (expected columns t and L, or t, x and y)")
     header = [cell.strip() for cell in rows[0]]
@@ -129,15 +174,37 @@ def _odd(w: int, n: int) -> int:
     return min(w if w % 2 else w + 1, n if n % 2 else n - 1)
 
 
+#: the window search tries at most this many windows (geometrically spaced beyond)
+_CANDIDATES = 64
+#: above this many multiply-adds a filter is done by FFT rather than directly
+_DIRECT = 2 * 10**7
+
+
+def _filter(L: np.ndarray, w: int, deriv: int = 0, delta: float = 1.0) -> np.ndarray:
+    """scipy's cubic Savitzky-Golay filter (mode "interp"), by FFT for long tracks and windows."""
+    from scipy.signal import fftconvolve, savgol_coeffs, savgol_filter
+
+    n = L.size
+    if n * w <= _DIRECT:
+        return savgol_filter(L, w, 3, deriv=deriv, delta=delta)
+    out = fftconvolve(L, savgol_coeffs(w, 3, deriv=deriv, delta=delta), mode="same")
+    half = w // 2
+    for start, stop in ((0, half), (n - half, n)):  # the edges: a cubic fitted to the end window
+        begin = 0 if start == 0 else n - w
+        fit = np.polynomial.polynomial.polyfit(np.arange(w), L[begin : begin + w], 3)
+        fit = np.polynomial.polynomial.polyder(fit, deriv) / delta**deriv if deriv else fit
+        out[start:stop] = np.polynomial.polynomial.polyval(np.arange(start - begin, stop - begin), fit)
+    return out
+
+
 def _window(L: np.ndarray, window: int | None) -> int:
     """The given window, or the widest (up to n/4) whose residuals are what the noise explains.
 
     A window too wide for the path's curvature leaves residuals larger than the noise
     (estimated from second differences); that bias is invisible to the bootstrap, so such
-    windows are not taken.
+    windows are not taken.  Every odd window from 9 is tried, or for long tracks
+    :data:`_CANDIDATES` of them spaced geometrically.
     """
-    from scipy.signal import savgol_filter
-
     n = L.size
     if window is not None:
         w = _odd(int(window), n)
@@ -146,25 +213,33 @@ def _window(L: np.ndarray, window: int | None) -> int:
         return w
     sigma = _noise(L)
     best = _odd(7, n)
-    for w in range(9, max(9, n // 4) + 1, 2):
+    widest = max(9, n // 4)
+    if (widest - 9) // 2 + 1 <= _CANDIDATES:
+        candidates = range(9, widest + 1, 2)
+    else:
+        candidates = sorted({_odd(int(w), n) for w in np.geomspace(9, widest, _CANDIDATES)})
+    scale = 1e-12 * float(np.max(np.abs(L)))
+    for w in candidates:
         w = _odd(w, n)
-        residual = L - savgol_filter(L, w, 3)
+        residual = L - _filter(L, w)
         expected = sigma * math.sqrt(max(w - 4, 1) / w)
-        if math.sqrt(float(np.mean(residual**2))) <= 1.3 * expected + 1e-12 * float(np.max(np.abs(L))):
+        if math.sqrt(float(np.mean(residual**2))) <= 1.3 * expected + scale:
             best = w
     return best
 
 
+def _uniform(t: np.ndarray) -> bool:
+    dt = np.diff(t)
+    return not np.ptp(dt) > 1e-6 * np.mean(dt)
+
+
 def _smooth(track: Track, window: int | None):
     """Smoothed L and U = -dL/dt (Savitzky-Golay, cubic, for uniform sampling; else raw)."""
-    from scipy.signal import savgol_filter
-
-    dt = np.diff(track.t)
-    if np.ptp(dt) > 1e-6 * np.mean(dt):
+    if not _uniform(track.t):
         return track.L, -np.gradient(track.L, track.t)
     w = _window(track.L, window)
-    L = savgol_filter(track.L, w, 3)
-    U = -savgol_filter(track.L, w, 3, deriv=1, delta=float(np.mean(dt)))
+    L = _filter(track.L, w)
+    U = -_filter(track.L, w, deriv=1, delta=float(np.mean(np.diff(track.t))))
     return L, U
 
 
@@ -193,11 +268,20 @@ def loglog_slope(track: Track) -> Slope:
     """Fit L = C (t_c - t)^n by least squares (t_c free), starting from the L^4-linear fit.
 
     The paper's law predicts n = 1/4 against t_c, the time at which it extrapolates to L = 0.
+    A track longer than :data:`SLOPE_POINTS` is fitted on that many evenly spaced points
+    (the standard error is then that of the subsample, an upper estimate).  Raises
+    ValueError if the fit does not converge or its uncertainty cannot be estimated.
     """
-    from scipy.optimize import curve_fit
+    import warnings
 
-    t, L = track.t, track.L
-    slope, intercept = np.polyfit(t, L**4, 1)  # L^4 = 4B (t_c - t)
+    from scipy.optimize import OptimizeWarning, curve_fit
+
+    step = max(1, -(-track.t.size // SLOPE_POINTS))
+    t, L = track.t[::step], track.L[::step]
+    with np.errstate(all="ignore"):
+        slope, intercept = np.polyfit(t, L**4, 1)  # L^4 = 4B (t_c - t)
+    if not slope < 0:
+        raise ValueError("the track does not approach the post (L^4 does not decrease)")
     if slope >= 0:
         raise ValueError("the track does not approach the post (L^4 does not decrease)")
     tc0 = -intercept / slope
@@ -207,8 +291,16 @@ def loglog_slope(track: Track) -> Slope:
         return np.exp(logC) * np.clip(tc - tt, 1e-300, None) ** n
 
     p0 = (0.25, tc0, math.log(L[0] / (tc0 - t[0]) ** 0.25))
-    params, cov = curve_fit(model, t, L, p0=p0, maxfev=20000)
-    return Slope(float(params[0]), float(math.sqrt(cov[0, 0])), float(params[1]), float(math.exp(params[2])))
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("error", OptimizeWarning)
+            params, cov = curve_fit(model, t, L, p0=p0, maxfev=20000)
+    except (RuntimeError, OptimizeWarning, ValueError) as err:
+        raise ValueError(f"the log-log fit L = C (t_c - t)^n failed: {err}") from None
+    n_err = math.sqrt(cov[0, 0]) if cov[0, 0] >= 0 else math.nan
+    if not all(math.isfinite(x) for x in (*params, n_err)):
+        raise ValueError("the log-log fit L = C (t_c - t)^n has no finite estimate or uncertainty")
+    return Slope(float(params[0]), float(n_err), float(params[1]), float(math.exp(params[2])))
 
 
 @dataclass(frozen=True)
@@ -235,12 +327,19 @@ class Fit:
 def _estimate(track, host, a, gamma, mu, Cd, window):
     dc0 = micropost.deviatoric_curvature(track.L, **host)
     X = dc0 - dc0[0]
+    xx = float(np.dot(X, X))
+    if not xx > 0:
+        raise ValueError(
+            "the deviatoric curvature does not change along the track (psi = 0, or L constant):"
+            " h_p cannot be inferred"
+        )
     W = dissipated_energy(track, a=a, mu=mu, Cd=Cd, window=window)
     scale = math.pi * float(gamma) * float(a) ** 2
-    xx = float(np.dot(X, X))
     h_paper = 2 * float(np.dot(W, X)) / xx / scale
     pinning = math.pi * float(gamma) * float(a) ** 4 * (dc0**2 - dc0[0] ** 2) / 8
     h_pinned = float(np.dot(W + pinning, X)) / xx / scale
+    if not (math.isfinite(h_paper) and math.isfinite(h_pinned)):
+        raise ValueError("h_p is not representable in float64 for this track and scene; check the units (SI)")
     return h_pinned, h_paper, X, W
 
 
@@ -278,16 +377,29 @@ def infer(
     True
     """
     host = {"Rm": Rm, "psi": psi, "Hm": Hm, "Rring": Rring, "lc": lc}
-    if np.any(track.L < float(Rm)):
+    a, gamma, mu, Cd, Rm = (
+        float(Arg(0.0, lo_open=True).validate(n, v, False))
+        for n, v in (("a", a), ("gamma", gamma), ("mu", mu), ("Cd", Cd), ("Rm", Rm))
+    )
+    boot = int(Arg(0, 10**4, integer=True).validate("boot", boot, False))
+    if track.t.size * (boot + 1) > MAX_WORK:
+        raise ValueError(
+            f"{track.t.size:,} points with {boot} bootstrap replicates is beyond {MAX_WORK:.0e} point-fits;"
+            f" use at most {max(0, MAX_WORK // track.t.size - 1)} replicates (--boot) or thin the track"
+        )
+    if np.any(track.L < Rm):
         raise ValueError("the track enters the post (L < Rm)")
+    # the smoothing window is chosen once, from the data: the replicates reuse it
+    window = _window(track.L, window) if _uniform(track.t) else window
     h_pinned, h_paper, X, W = _estimate(track, host, a, gamma, mu, Cd, window)
     residual = W - np.polyval(np.polyfit(X, W, 1), X)
-    linearity = 1 - float(np.sum(residual**2)) / float(np.sum((W - W.mean()) ** 2))
+    spread_W = float(np.sum((W - W.mean()) ** 2))
+    linearity = 1 - float(np.sum(residual**2)) / spread_W if spread_W > 0 else 0.0
     noise = _noise(track.L)
     smooth, _ = _smooth(track, window)
     rng = np.random.default_rng(seed)
     draws = []
-    for _ in range(int(boot)):
+    for _ in range(boot):
         fake = Track(track.t, np.abs(smooth + rng.normal(0.0, noise, smooth.size)) + 1e-300)
         draws.append(_estimate(fake, host, a, gamma, mu, Cd, window)[:2])
     if len(draws) < 2:
