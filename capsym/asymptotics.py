@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from capsym._numeric import Arg
+from capsym._numeric import Arg, broadcast_shape, finite
 
 __all__ = [
     "PostParticleSolution",
@@ -113,9 +113,11 @@ def host_height(X, Y, *, Rm, psi, Hm=0.0):
     Rm = _POSITIVE.validate("Rm", Rm, False)
     psi = _ANGLE.validate("psi", psi, False)
     Hm = _REAL.validate("Hm", Hm, False)
+    broadcast_shape({"X": X, "Y": Y, "Rm": Rm, "psi": psi, "Hm": Hm})
     X, Y = _points(X, Y, Rm)
-    out = host(np.hypot(X, Y), Hm, Rm, psi)
-    return _scalar(out)
+    with np.errstate(all="ignore"):
+        out = host(np.hypot(X, Y), Hm, Rm, psi)
+    return finite("asymptotics.host_height", _scalar(out), {"X": X, "Y": Y})
 
 
 def _local(X, Y, s):
@@ -164,6 +166,7 @@ def _evaluate(X, Y, *, a, h_qp, L0, Rm, psi, Hm, alpha, dps, common=True):
     if mp and (not isinstance(dps, int) or dps < 1):
         raise ValueError(f"dps must be a positive integer number of digits; got {dps!r}")
     s = _scene(a, h_qp, L0, Rm, psi, Hm, alpha)
+    broadcast_shape({"X": X, "Y": Y, **s})
     X, Y = _points(X, Y, s["Rm"], scene=s)
     X, Y = np.broadcast_arrays(X, Y)
     return s, X, Y, *_parts(X, Y, s, mp, dps, common)
@@ -223,6 +226,8 @@ def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, 
         X, Y, a=a, h_qp=h_qp, L0=L0, Rm=Rm, psi=psi, Hm=Hm, alpha=alpha, dps=dps, common=False
     )
     out = _scalar(host + _sum(eta, order, s["a"], dps))
+    if dps is None:
+        out = finite("asymptotics.composite_height", out, {"X": X, "Y": Y})
     if not error:
         return out
     q = s["a"] ** 2 / (s["L0"] * np.hypot(X - s["L0"], Y))
@@ -249,7 +254,8 @@ def inner_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, dps=
     s, X, Y, eta, common, _ = _evaluate(
         X, Y, a=a, h_qp=h_qp, L0=L0, Rm=Rm, psi=psi, Hm=Hm, alpha=alpha, dps=dps
     )
-    return _sum(common, order + 1, s["a"], dps) + _sum(eta, order, s["a"], dps)
+    out = _sum(common, order + 1, s["a"], dps) + _sum(eta, order, s["a"], dps)
+    return out if dps is not None else finite("asymptotics.inner_height", out, {"X": X, "Y": Y})
 
 
 def image_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0):
@@ -269,7 +275,7 @@ def image_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0):
     quadrupole = s["h_qp"] * ratio * np.cos(2 * (np.angle(z) - s["alpha"]))
     tail = s["Rm"] * np.tan(s["psi"]) * (np.log(np.abs(1 + w)) - w.real)
     out = host_height(X, Y, Rm=s["Rm"], psi=s["psi"], Hm=s["Hm"]) + quadrupole + tail
-    return _scalar(out)
+    return finite("asymptotics.image_height", _scalar(out), {"X": X, "Y": Y})
 
 
 # -- the reference: the post pinned as well ----------------------------------------------------

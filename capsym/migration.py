@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from capsym import micropost
-from capsym._numeric import Arg, evaluate
+from capsym._numeric import ANGLE, Arg, evaluate, finite
 from capsym.curvature import CLOSURES, curvature_force
 
 __all__ = [
@@ -147,8 +147,9 @@ def stall_radius(*, a, h, Rm, psi):
     """
     a, h, Rm = (_POS.validate(n, v, False) for n, v in (("a", a), ("h", h), ("Rm", Rm)))
     psi = _SLOPE.validate("psi", psi, False)
-    out = a * np.sqrt(Rm * np.tan(psi) / (2 * h))
-    return out[()] if np.ndim(out) == 0 else out
+    with np.errstate(all="ignore"):
+        out = a * np.sqrt(Rm * np.tan(psi) / (2 * h))
+    return finite("migration.stall_radius", out[()] if np.ndim(out) == 0 else out, {"a": a, "h": h})
 
 
 def time_to_reach(L, *, L0, a, h, Rm, psi, gamma, mu, Cd, closure="pinned", dps=None):
@@ -173,7 +174,11 @@ def time_to_reach(L, *, L0, a, h, Rm, psi, gamma, mu, Cd, closure="pinned", dps=
     kw = {"a": a, "h": h, "Rm": Rm, "psi": psi, "gamma": gamma, "mu": mu, "Cd": Cd}
     if _closure(closure) == "paper":
         B = power_law_constant(**kw, dps=dps)
-        return (L0v**4 - Lv**4) / (4 * B)
+        if mp:
+            return (L0v**4 - Lv**4) / (4 * B)
+        with np.errstate(all="ignore"):
+            out = (L0v**4 - Lv**4) / (4 * B)
+        return finite("migration.time_to_reach", out, {"L": Lv, "L0": L0v})
     stall = stall_radius(a=a, h=h, Rm=Rm, psi=psi)
     if np.any(Lv <= stall):
         raise ValueError("L must exceed the stall radius a sqrt(Rm tan(psi) / (2h)) (pinned closure)")
@@ -339,8 +344,11 @@ def pair_separation(t, *, tc, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma, mu, Cd, 
     tv, tcv = Arg().validate("t", t, mp), Arg().validate("tc", tc, mp)
     if np.any(tv > tcv):
         raise ValueError("t must be <= tc")
-    strength = np.asarray(h1, dtype=float) * np.asarray(h2, dtype=float)
-    strength = strength * np.cos(2 * (np.asarray(alpha1, dtype=float) + np.asarray(alpha2, dtype=float)))
+    h1v, h2v = Arg().validate("h1", h1, mp), Arg().validate("h2", h2, mp)
+    a1v, a2v = ANGLE.validate("alpha1", alpha1, mp), ANGLE.validate("alpha2", alpha2, mp)
+    with np.errstate(all="ignore"):
+        strength = np.asarray(h1v, dtype=float) * np.asarray(h2v, dtype=float)
+        strength = strength * np.cos(2 * (np.asarray(a1v, dtype=float) + np.asarray(a2v, dtype=float)))
     if np.any(strength <= 0):
         raise ValueError("h1 h2 cos 2(alpha1 + alpha2) must be > 0: the pair must attract")
     args = {
@@ -366,5 +374,6 @@ def pair_contact_time(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma, mu, Cd):
         0.0, tc=1.0, a=a, h1=h1, h2=h2, alpha1=alpha1, alpha2=alpha2, gamma=gamma, mu=mu, Cd=Cd
     )
     six_k = np.asarray(one, dtype=float) ** 6  # r^6 = 6K (t_c - t) with t_c - t = 1
-    out = r**6 / six_k
-    return out[()] if np.ndim(out) == 0 else out
+    with np.errstate(all="ignore"):
+        out = r**6 / six_k
+    return finite("migration.pair_contact_time", out[()] if np.ndim(out) == 0 else out, {"r12": r})
