@@ -14,14 +14,25 @@ mpmath at ``dps`` digits.  The contract, the same for every function:
 
 from __future__ import annotations
 
+import functools
 import importlib
+import inspect
 import math
 import numbers
 from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["ANGLE_MAX", "Arg", "ResultOverflow", "broadcast_shape", "evaluate", "finite", "real_array"]
+__all__ = [
+    "ANGLE_MAX",
+    "Arg",
+    "ResultOverflow",
+    "broadcast_shape",
+    "evaluate",
+    "finite",
+    "real_array",
+    "shapes_named",
+]
 
 #: the largest |angle| (radians) accepted for an orientation: beyond ~1e15 the spacing of
 #: float64 numbers is a sizeable fraction of a turn, so the value names no orientation
@@ -148,6 +159,25 @@ def broadcast_shape(named: dict):
     except ValueError:
         shapes = ", ".join(f"{k} {np.shape(v)}" for k, v in named.items() if np.ndim(v))
         raise ValueError(f"arguments do not broadcast together: shapes {shapes}") from None
+
+
+def shapes_named(function: Callable) -> Callable:
+    """Decorate a public function so that NumPy's anonymous broadcasting error names the
+    arguments; nothing is added to a call that succeeds but a frame."""
+
+    @functools.wraps(function)
+    def named(*args, **kwargs):
+        try:
+            return function(*args, **kwargs)
+        except ValueError as err:
+            if "broadcast" not in str(err):
+                raise
+            bound = inspect.signature(function).bind(*args, **kwargs)
+            arrays = {k: v for k, v in bound.arguments.items() if not isinstance(v, str | bytes) and np.ndim(v)}
+            broadcast_shape(arrays)  # raises, naming this function's own arguments
+            raise
+
+    return named
 
 
 def finite(quantity: str, out, inputs: dict | None = None, hint: str = "rescale the units"):

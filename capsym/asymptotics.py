@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from capsym._numeric import Arg, broadcast_shape, finite
+from capsym._numeric import Arg, broadcast_shape, finite, shapes_named
 
 __all__ = [
     "PostParticleSolution",
@@ -99,6 +99,7 @@ def _points(X, Y, Rm, mp=False, scene=None) -> tuple:
     return X, Y
 
 
+@shapes_named
 def host_height(X, Y, *, Rm, psi, Hm=0.0):
     """The host interface around the micropost, Hm - Rm tan(psi) ln(L / Rm) (eq. host-1).
 
@@ -184,6 +185,7 @@ def _sum(terms, upto: int, scale, dps):
     return _scalar(out)
 
 
+@shapes_named
 def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, error=False, dps=None):
     """The uniformly valid composite height h^uv = h_host + eta (eq. uvs) at the points (X, Y).
 
@@ -236,6 +238,7 @@ def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, 
     return out, (bound[()] if np.ndim(bound) == 0 else bound)
 
 
+@shapes_named
 def inner_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, dps=None):
     """The inner solution of the given order, in the outer frame: Z_0 + epsilon x + a h~^inner.
 
@@ -258,6 +261,7 @@ def inner_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, dps=
     return out if dps is not None else finite("asymptotics.inner_height", out, {"X": X, "Y": Y})
 
 
+@shapes_named
 def image_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0):
     """The exact height of the particle in the host, the post's pinning not re-imposed:
 

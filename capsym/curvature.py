@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from capsym._numeric import Arg, evaluate
+from capsym._numeric import Arg, evaluate, shapes_named
 
 __all__ = ["CLOSURES", "curvature_energy", "curvature_force", "curvature_torque"]
 
@@ -61,6 +61,7 @@ def _args(dc0, a, h, alpha, gamma) -> dict:
     }
 
 
+@shapes_named
 def curvature_energy(dc0, *, a, h, alpha=0.0, gamma=1.0, H0=0.0, displaced=0.0, closure="pinned", dps=None):
     """The curvature-dependent part of a trapped particle's energy.
 
@@ -117,6 +118,7 @@ def curvature_energy(dc0, *, a, h, alpha=0.0, gamma=1.0, H0=0.0, displaced=0.0, 
     return mean + coupling
 
 
+@shapes_named
 def curvature_torque(dc0, *, a, h, alpha=0.0, gamma=1.0, dps=None):
     """Torque T_z on the particle from the contact-line integral of the surface tension.
 
@@ -133,6 +135,7 @@ def curvature_torque(dc0, *, a, h, alpha=0.0, gamma=1.0, dps=None):
     return evaluate("curvature_energy", "torque", _args(dc0, a, h, alpha, gamma), dps)
 
 
+@shapes_named
 def curvature_force(dc0, gradient, *, a, h, alpha=0.0, gamma=1.0, closure="pinned", dps=None):
     """Force -dE/dL on the particle along a direction L in which dc0 varies.
 

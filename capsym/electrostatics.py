@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from capsym._numeric import Arg, broadcast_shape, finite, real_array
+from capsym._numeric import Arg, broadcast_shape, finite, real_array, shapes_named
 
 __all__ = ["CASES", "METHODS", "energy", "energy_terms"]
 
@@ -95,6 +95,7 @@ def _run(name: str, mp: bool, values: list, dps, width: int | None = None):
     return out[()] if out.ndim == 0 else out
 
 
+@shapes_named
 def energy_terms(case, *, a, psi0, qp=0.0, eps0=1.0, R=math.inf, dps=None):
     """The terms of U over the disk r < R, in the order of :data:`TERMS`, on a last axis.
 
@@ -116,6 +117,7 @@ def energy_terms(case, *, a, psi0, qp=0.0, eps0=1.0, R=math.inf, dps=None):
     return _run("energy_terms", mp, values, dps, width=len(TERMS))
 
 
+@shapes_named
 def energy(case, *, a, psi0, qp=0.0, eps0=1.0, R=float("inf"), method="direct", dps=None):
     """The electrostatic energy U of the disk in the applied potential psi_0 r^2 cos 2phi.
 

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from capsym._generated import greens as _gen
-from capsym._numeric import Arg, broadcast_shape, finite
+from capsym._numeric import Arg, broadcast_shape, finite, shapes_named
 
 __all__ = ["ParticleNearPost", "annulus_green", "green_terms", "particle_near_post"]
 
@@ -67,10 +67,10 @@ def _radii(Rm, Rring) -> tuple[float, float]:
 
 def _largest_ratio(Lless, Lgreater, Rm, Rring):
     """The largest ratio in the remainder's coefficients (result greens.remainder_coefficient)."""
-    first = Rm**2 * Lgreater / (Rring**2 * Lless)
-    return np.maximum(
-        first, np.maximum(Lless * Lgreater * Rm**2 / Rring**4, Rm**4 / (Lless * Lgreater * Rring**2))
-    )
+    # as ratios of lengths: no power of a length is formed, so no scale of units overflows
+    post, lesser, greater = Rm / Rring, Lless / Rring, Lgreater / Rring
+    first = post * post * (greater / lesser)
+    return np.maximum(first, np.maximum((lesser * post) * (greater * post), (post / lesser) * (post / greater) * post * post))
 
 
 def _tail_bound(ratio, terms, Rm, Rring):
@@ -148,6 +148,7 @@ def _green_parts(L, theta, Lp, thetap, Rm, Rring, tol, terms, regular):
     return value, bound, terms
 
 
+@shapes_named
 def annulus_green(L, theta, Lp, thetap, *, Rm, Rring, tol=1e-15, terms=None, error=False):
     """Dirichlet Green's function of the annulus Rm < L < Rring: -laplacian G = delta(x - x').
 

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from capsym._numeric import Arg, evaluate, finite, real_array
+from capsym._numeric import Arg, evaluate, finite, real_array, shapes_named
 
 __all__ = [
     "HostConstants",
@@ -247,6 +247,7 @@ def _field(kind, L, Rm, psi, Hm, Rring, lc, dps):
     return out if dps is not None else finite(f"micropost host {kind}", out, {"L": Lv, "lc": lcv})
 
 
+@shapes_named
 def host_height(L, *, Rm, psi, Hm, Rring, lc, dps=None):
     """Height of the host interface at distance ``L`` from the post's centre.
 
@@ -279,16 +280,19 @@ def host_height(L, *, Rm, psi, Hm, Rring, lc, dps=None):
     return _field("height", L, Rm, psi, Hm, Rring, lc, dps)
 
 
+@shapes_named
 def host_slope(L, *, Rm, psi, Hm, Rring, lc, dps=None):
     """dh/dL of the host; -tan(psi) at the post's edge.  Arguments as :func:`host_height`."""
     return _field("slope", L, Rm, psi, Hm, Rring, lc, dps)
 
 
+@shapes_named
 def mean_curvature(L, *, Rm, psi, Hm, Rring, lc, dps=None):
     """Mean curvature (h'' + h'/L)/2 = (dp + drho g h)/(2 gamma); zero for the log host."""
     return _field("mean", L, Rm, psi, Hm, Rring, lc, dps)
 
 
+@shapes_named
 def deviatoric_curvature(L, *, Rm, psi, Hm, Rring, lc, dps=None):
     """Deviatoric curvature h'' - h'/L (radial minus azimuthal), 1/length.
 
@@ -307,11 +311,13 @@ def deviatoric_curvature(L, *, Rm, psi, Hm, Rring, lc, dps=None):
     return _field("deviatoric", L, Rm, psi, Hm, Rring, lc, dps)
 
 
+@shapes_named
 def curvature_gradient(L, *, Rm, psi, Hm, Rring, lc, dps=None):
     """d(dc0)/dL along L (1/length^2); -4 Rm tan(psi)/L^3 for the log host."""
     return _field("gradient", L, Rm, psi, Hm, Rring, lc, dps)
 
 
+@shapes_named
 def log_error(L, *, Rm, psi, Hm, Rring, lc):
     """The error of the logarithmic host against the exact one (the map of Fig. 27).
 
@@ -333,8 +339,14 @@ def log_error(L, *, Rm, psi, Hm, Rring, lc):
     exact_c = deviatoric_curvature(L, lc=lc, **kw)
     log_c = deviatoric_curvature(L, lc=math.inf, **kw)
     scale = np.abs(np.asarray(Rm, dtype=float) * np.tan(psi))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.abs(log_h - exact_h) / scale, np.abs(log_c / exact_c - 1)
+    if np.any(scale == 0):
+        raise ValueError("psi must be nonzero: the errors are relative to the host's Rm tan(psi)")
+    with np.errstate(all="ignore"):
+        height, curvature = np.abs(log_h - exact_h) / scale, np.abs(log_c / exact_c - 1)
+    point = {"L": L, "lc": lc}
+    return finite("micropost.log_error (height)", height, point), finite(
+        "micropost.log_error (curvature)", curvature, point
+    )
 
 
 def log_validity(tol, *, Rm, psi, Hm, Rring, lc, points=2000) -> float:
@@ -352,12 +364,13 @@ def log_validity(tol, *, Rm, psi, Hm, Rring, lc, points=2000) -> float:
     True
     """
     tol = float(Arg(0.0, lo_open=True).validate("tol", tol, False))
+    points = int(Arg(2, 10**6, integer=True).validate("points", points, False))
     for name, value in (("Rm", Rm), ("psi", psi), ("Hm", Hm), ("Rring", Rring), ("lc", lc)):
-        if np.ndim(value):
+        if np.ndim(real_array(name, value)):
             raise ValueError(f"{name} must be a scalar here")
     if math.isinf(float(lc)):
         raise ValueError("lc must be finite: the log host is its own limit")
-    grid = np.geomspace(float(Rm), float(Rring), int(points))
+    grid = np.geomspace(float(Rm), float(Rring), points)
     kw = {"Rm": Rm, "psi": psi, "Hm": Hm, "Rring": Rring, "lc": lc}
     err = log_error(grid, **kw)[1]
     bad = np.flatnonzero(~(err <= tol))

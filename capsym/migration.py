@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from capsym import micropost
-from capsym._numeric import ANGLE, Arg, evaluate, finite
+from capsym._numeric import ANGLE, Arg, evaluate, finite, shapes_named
 from capsym.curvature import CLOSURES, curvature_force
 
 __all__ = [
@@ -80,6 +80,7 @@ def _closure(closure):
     return closure
 
 
+@shapes_named
 def capillary_force(L, *, a, h, Rm, psi, gamma, closure="pinned", Hm=0.0, Rring=math.inf, lc=math.inf):
     """Radial curvature force on an aligned particle at distance L (negative: towards the post).
 
@@ -102,6 +103,7 @@ def capillary_force(L, *, a, h, Rm, psi, gamma, closure="pinned", Hm=0.0, Rring=
     )
 
 
+@shapes_named
 def power_law_constant(*, a, h, Rm, psi, gamma, mu, Cd, dps=None):
     """B = 2 pi gamma a h Rm tan(psi) / (C_d mu), as the paper defines it (length^4/time)."""
     args = {
@@ -116,6 +118,7 @@ def power_law_constant(*, a, h, Rm, psi, gamma, mu, Cd, dps=None):
     return evaluate("micropost", "power_law_constant", args, dps)
 
 
+@shapes_named
 def power_law(t, *, tf, Lf, B, dps=None):
     """L(t) = [4 B (t_f - t) + L_f^4]^(1/4): the log host, the paper's closure.
 
@@ -139,6 +142,7 @@ def power_law(t, *, tf, Lf, B, dps=None):
     return evaluate("micropost", "power_law", args, dps)
 
 
+@shapes_named
 def stall_radius(*, a, h, Rm, psi):
     """L* = a sqrt(Rm tan(psi) / (2 h)): where the consistent force on the log host vanishes.
 
@@ -152,6 +156,7 @@ def stall_radius(*, a, h, Rm, psi):
     return finite("migration.stall_radius", out[()] if np.ndim(out) == 0 else out, {"a": a, "h": h})
 
 
+@shapes_named
 def time_to_reach(L, *, L0, a, h, Rm, psi, gamma, mu, Cd, closure="pinned", dps=None):
     """Time to migrate from L0 in to L on the log host, in closed form.
 
@@ -326,6 +331,7 @@ def trajectory(
     return Trajectory(out_t, out_L, t_stop, error + stall_bound, t_stall)
 
 
+@shapes_named
 def pair_separation(t, *, tc, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma, mu, Cd, dps=None):
     """Centre distance of an approaching quadrupole pair, r12 = [6K(t_c - t)]^(1/6).
 
@@ -366,6 +372,7 @@ def pair_separation(t, *, tc, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma, mu, Cd, 
     return evaluate("micropost", "pair_separation", args, dps)
 
 
+@shapes_named
 def pair_contact_time(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma, mu, Cd):
     """Time t_c - t for a pair at separation r12 to close to r12 = 0 along the far-field law,
     r12^6 / (6K); to 2a it is (r12^6 - 64 a^6) / (6K)."""
@@ -373,7 +380,8 @@ def pair_contact_time(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma, mu, Cd):
     one = pair_separation(
         0.0, tc=1.0, a=a, h1=h1, h2=h2, alpha1=alpha1, alpha2=alpha2, gamma=gamma, mu=mu, Cd=Cd
     )
-    six_k = np.asarray(one, dtype=float) ** 6  # r^6 = 6K (t_c - t) with t_c - t = 1
+    # r^6 = 6K (t_c - t): with t_c - t = 1 the law's separation is (6K)^(1/6); a ratio of
+    # lengths first, so that neither sixth power overflows alone
     with np.errstate(all="ignore"):
-        out = r**6 / six_k
+        out = (r / np.asarray(one, dtype=float)) ** 6
     return finite("migration.pair_contact_time", out[()] if np.ndim(out) == 0 else out, {"r12": r})

@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from capsym._numeric import ANGLE, ANGLE_MAX, Arg, broadcast_shape, evaluate, finite
+from capsym._numeric import ANGLE, ANGLE_MAX, Arg, broadcast_shape, evaluate, finite, shapes_named
 
 __all__ = ["MIN_GAP", "energy", "force", "reflections_energy", "solve", "torque"]
 
@@ -56,6 +56,7 @@ _STEP = 1e-30  # complex step: relative to r12, and in radians for the orientati
 _DERIVED_ORDERS = 26  # the exact far-field series (bipolar.far_field_*): capsym.bipolar.SERIES_ORDER
 
 
+@shapes_named
 def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, order=4, dps=None):
     """Pair energy of free particles in the far field, as a series in a/r12 to (a/r12)^order.
 
@@ -206,6 +207,7 @@ def _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
     return r12, a, *values, gamma
 
 
+@shapes_named
 def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10):
     """The exact pair problem solved: energy, its error estimate, tilts and offsets.
 
@@ -272,6 +274,7 @@ def _interaction_unguarded(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, o
     return gamma * e, gamma * err, modes
 
 
+@shapes_named
 def energy(
     r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, error=False, order=4
 ):
@@ -321,6 +324,7 @@ def energy(
     return (e, finite("the error estimate of pair.energy", err, point)) if error else e
 
 
+@shapes_named
 def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, order=4):
     """Force along the line of centres, -d(Delta E)/d r12 (energy/L; > 0 repels), and its error.
 
@@ -342,6 +346,7 @@ def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     return f, finite("the error estimate of pair.force", 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f), point)
 
 
+@shapes_named
 def torque(
     r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", tol=1e-10, particle=1, order=4
 ):

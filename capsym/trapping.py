@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from capsym._numeric import Arg, evaluate
+from capsym._numeric import Arg, evaluate, shapes_named
 
 __all__ = [
     "capillary_force",
@@ -69,6 +69,7 @@ def _by_phase(phase, theta, liquid, vapour, dps):
     return out[()] if out.ndim == 0 else out
 
 
+@shapes_named
 def trapping_energy(a, theta, gamma, *, phase="preferred", dps=None):
     r"""Energy change when a sphere with equilibrium contact angle ``theta`` attaches.
 
@@ -121,6 +122,7 @@ def trapping_energy(a, theta, gamma, *, phase="preferred", dps=None):
     )
 
 
+@shapes_named
 def distortion_energy(h, gamma, m=2, *, dps=None):
     r"""Excess interfacial energy of a pinned contact-line mode of order ``m``.
 
@@ -159,6 +161,7 @@ def distortion_energy(h, gamma, m=2, *, dps=None):
     return evaluate("planar", "mode_energy", args, dps)
 
 
+@shapes_named
 def pinned_trapping_energy(
     a, theta, gamma, h, *, theta0=None, phase="preferred", contact_line="sphere", dps=None
 ):
@@ -238,6 +241,7 @@ def pinned_trapping_energy(
     return energy
 
 
+@shapes_named
 def capillary_force(gamma, b0, *, dps=None):
     r"""Capillary force on a particle whose interface has the monopole h = b0 ln r.
 
@@ -271,6 +275,7 @@ def capillary_force(gamma, b0, *, dps=None):
     return evaluate("planar", "monopole_force", {"gamma": (gamma, _POSITIVE), "b0": (b0, _REAL)}, dps)
 
 
+@shapes_named
 def capillary_torque(a, gamma, b1, d1=0.0, *, dps=None):
     r"""Capillary torque on a particle with the dipole h = (a/r)(b1 cos phi + d1 sin phi).
 
