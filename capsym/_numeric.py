@@ -173,7 +173,9 @@ def shapes_named(function: Callable) -> Callable:
             if "broadcast" not in str(err):
                 raise
             bound = inspect.signature(function).bind(*args, **kwargs)
-            arrays = {k: v for k, v in bound.arguments.items() if not isinstance(v, str | bytes) and np.ndim(v)}
+            arrays = {
+                k: v for k, v in bound.arguments.items() if not isinstance(v, str | bytes) and np.ndim(v)
+            }
             broadcast_shape(arrays)  # raises, naming this function's own arguments
             raise
 

@@ -38,13 +38,17 @@ def _number(kind, *, lo=-math.inf, hi=math.inf, lo_open=False):
         try:
             value = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"not {'an integer' if kind is int else 'a number'}: {text!r}") from None
+            raise argparse.ArgumentTypeError(
+                f"not {'an integer' if kind is int else 'a number'}: {text!r}"
+            ) from None
         if not math.isfinite(value):
             raise argparse.ArgumentTypeError(f"must be finite; got {text!r}")
         if value < lo or (lo_open and value == lo) or value > hi:
             low = f"{'>' if lo_open else '>='} {lo:g}" if lo > -math.inf else ""
             high = f"<= {hi:g}" if hi < math.inf else ""
-            raise argparse.ArgumentTypeError(f"must be {' and '.join(x for x in (low, high) if x)}; got {text!r}")
+            raise argparse.ArgumentTypeError(
+                f"must be {' and '.join(x for x in (low, high) if x)}; got {text!r}"
+            )
         return value
 
     parse.__name__ = kind.__name__  # argparse names the type in its messages
@@ -56,7 +60,23 @@ _REAL = _number(float)
 
 
 #: the figure formats matplotlib's Agg back end writes
-_FORMATS = {"png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp", "gif", "pgf", "raw", "rgba"}
+_FORMATS = {
+    "png",
+    "pdf",
+    "svg",
+    "svgz",
+    "eps",
+    "ps",
+    "jpg",
+    "jpeg",
+    "tif",
+    "tiff",
+    "webp",
+    "gif",
+    "pgf",
+    "raw",
+    "rgba",
+}
 
 
 def _plot_target(path: str | None) -> None:
@@ -72,7 +92,9 @@ def _plot_target(path: str | None) -> None:
         raise UsageError(f"--plot: {path} is a folder")
     extension = os.path.splitext(path)[1].lstrip(".").lower()
     if extension and extension not in _FORMATS:
-        raise UsageError(f"--plot: unknown figure format {extension!r}; use one of {', '.join(sorted(_FORMATS))}")
+        raise UsageError(
+            f"--plot: unknown figure format {extension!r}; use one of {', '.join(sorted(_FORMATS))}"
+        )
 
 
 def _save(fig, path: str) -> None:
@@ -336,7 +358,9 @@ def _fit(args) -> int:
     _plot_target(args.plot)
     limit = MAX_WORK // (args.boot + 1)
     why = f" with {args.boot} bootstrap replicates (at most {MAX_WORK:.0e} point-fits; lower --boot)"
-    track = read_track(args.track, centre=(args.x0, args.y0), max_rows=limit, why=why if limit < MAX_ROWS else "")
+    track = read_track(
+        args.track, centre=(args.x0, args.y0), max_rows=limit, why=why if limit < MAX_ROWS else ""
+    )
     fit = infer(track, boot=args.boot, **scene)
     slope = loglog_slope(track)
     print(f"{track.source}: {track.t.size} points, L from {track.L[0]:.4g} to {track.L[-1]:.4g} m")

@@ -70,7 +70,10 @@ def _largest_ratio(Lless, Lgreater, Rm, Rring):
     # as ratios of lengths: no power of a length is formed, so no scale of units overflows
     post, lesser, greater = Rm / Rring, Lless / Rring, Lgreater / Rring
     first = post * post * (greater / lesser)
-    return np.maximum(first, np.maximum((lesser * post) * (greater * post), (post / lesser) * (post / greater) * post * post))
+    return np.maximum(
+        first,
+        np.maximum((lesser * post) * (greater * post), (post / lesser) * (post / greater) * post * post),
+    )
 
 
 def _tail_bound(ratio, terms, Rm, Rring):

@@ -254,7 +254,8 @@ def trajectory(
     if times.size < 1 or np.any(np.diff(times) <= 0):
         raise ValueError("t must be a non-empty array of increasing times")
     a, mu, Cd, Rm, gamma = (
-        float(_POS.validate(n, v, False)) for n, v in (("a", a), ("mu", mu), ("Cd", Cd), ("Rm", Rm), ("gamma", gamma))
+        float(_POS.validate(n, v, False))
+        for n, v in (("a", a), ("mu", mu), ("Cd", Cd), ("Rm", Rm), ("gamma", gamma))
     )
     h = float(Arg().validate("h", h, False))
     rtol = float(Arg(1e-14, 1e-3).validate("rtol", rtol, False))

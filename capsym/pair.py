@@ -130,7 +130,9 @@ def reflections_energy(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, ord
     if order == 4:
         return energy
     out = _series(order, **{k: v for k, (v, _) in args.items()}, dps=dps)
-    return out if dps is not None else finite("pair.reflections_energy", out, {"r12": r12, "h1": h1, "h2": h2})
+    return (
+        out if dps is not None else finite("pair.reflections_energy", out, {"r12": r12, "h1": h1, "h2": h2})
+    )
 
 
 def _series(order, *, r12, a, h1, h2, alpha1, alpha2, gamma, dps):
@@ -199,7 +201,12 @@ def _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
         )
     values = [
         arg.validate(n, v, False)
-        for n, v, arg in (("h1", h1, real), ("h2", h2, real), ("alpha1", alpha1, ANGLE), ("alpha2", alpha2, ANGLE))
+        for n, v, arg in (
+            ("h1", h1, real),
+            ("h2", h2, real),
+            ("alpha1", alpha1, ANGLE),
+            ("alpha2", alpha2, ANGLE),
+        )
     ]
     gamma = positive.validate("gamma", gamma, False)
     names = ("r12", "a", "h1", "h2", "alpha1", "alpha2", "gamma")
@@ -343,7 +350,9 @@ def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
         return f, np.abs(f - exact) + exact_err
     half = np.asarray(r12) / (2 * np.asarray(a))
     ds_dr = 1 / (2 * np.asarray(a) * np.sqrt((half - 1) * (half + 1)))
-    return f, finite("the error estimate of pair.force", 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f), point)
+    return f, finite(
+        "the error estimate of pair.force", 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f), point
+    )
 
 
 @shapes_named

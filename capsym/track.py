@@ -81,7 +81,9 @@ def _rows(path: Path, name: str, max_rows: int = MAX_ROWS, why: str = "") -> lis
     if lines - 1 > max_rows:  # before any parsing: a quick, sure overcount of the data rows
         rows_here = sum(1 for line in data.splitlines()[1:] if line.strip())
         if rows_here > max_rows:
-            raise TrackError(f"{name}: {rows_here:,} data rows, more than {max_rows:,}{why}; thin the track first")
+            raise TrackError(
+                f"{name}: {rows_here:,} data rows, more than {max_rows:,}{why}; thin the track first"
+            )
     nul = data.find(b"\0")
     if nul >= 0:
         raise TrackError(f"{name}: a binary file, not CSV text (a NUL byte at offset {nul})")
@@ -280,7 +282,7 @@ def loglog_slope(track: Track) -> Slope:
     t, L = track.t[::step], track.L[::step]
     with np.errstate(all="ignore"):
         slope, intercept = np.polyfit(t, L**4, 1)  # L^4 = 4B (t_c - t)
-    if not slope < 0:
+    if not slope * np.ptp(t) < -1e-8 * float(np.max(L**4)):  # beyond the rounding of a flat track
         raise ValueError("the track does not approach the post (L^4 does not decrease)")
     if slope >= 0:
         raise ValueError("the track does not approach the post (L^4 does not decrease)")

@@ -92,14 +92,24 @@ def _law(draw):
 
 
 def _power_law(draw):
-    return {"t": draw(_floats(-1e3, 0.0)), "tf": draw(_floats(0.0, 1e3)), "Lf": draw(POSITIVE), "B": draw(POSITIVE)}
+    return {
+        "t": draw(_floats(-1e3, 0.0)),
+        "tf": draw(_floats(0.0, 1e3)),
+        "Lf": draw(POSITIVE),
+        "B": draw(POSITIVE),
+    }
 
 
 def _reach(draw):
     kw = _law(draw)
     stall = kw["a"] * math.sqrt(kw["Rm"] * math.tan(kw["psi"]) / (2 * kw["h"]))
     L = stall * draw(_log(1.001, 100.0))
-    return {**kw, "L": L, "L0": L * draw(_log(1.0, 10.0)), "closure": draw(st.sampled_from(["pinned", "paper"]))}
+    return {
+        **kw,
+        "L": L,
+        "L0": L * draw(_log(1.0, 10.0)),
+        "closure": draw(st.sampled_from(["pinned", "paper"])),
+    }
 
 
 def _pair_law(draw):
@@ -157,13 +167,15 @@ CASES = {
     "curvature.curvature_energy": (
         curvature.curvature_energy,
         _curvature,
-        lambda kw, v: math.pi
-        * kw["gamma"]
-        * (
-            kw["a"] ** 4 * kw["H0"] ** 2 / 4
-            + kw["a"] ** 2 * abs(kw["h"]) * kw["dc0"]
-            + kw["dc0"] ** 2 * kw["a"] ** 4 / 8
-            + 2 * abs(kw["H0"] * kw["displaced"]) / math.pi
+        lambda kw, v: (
+            math.pi
+            * kw["gamma"]
+            * (
+                kw["a"] ** 4 * kw["H0"] ** 2 / 4
+                + kw["a"] ** 2 * abs(kw["h"]) * kw["dc0"]
+                + kw["dc0"] ** 2 * kw["a"] ** 4 / 8
+                + 2 * abs(kw["H0"] * kw["displaced"]) / math.pi
+            )
         ),
         2e-15,
     ),
@@ -177,7 +189,11 @@ CASES = {
         pair.reflections_energy,
         _pair_far,
         # the self and pair series have opposite signs: the scale takes them with one sign
-        lambda kw, v: abs(pair.reflections_energy(**{**kw, "h1": abs(kw["h1"]), "h2": abs(kw["h2"]), "alpha1": math.pi / 2, "alpha2": 0.0})),
+        lambda kw, v: abs(
+            pair.reflections_energy(
+                **{**kw, "h1": abs(kw["h1"]), "h2": abs(kw["h2"]), "alpha1": math.pi / 2, "alpha2": 0.0}
+            )
+        ),
         4e-15,
     ),
     "micropost.deviatoric_curvature (log host)": (
@@ -189,7 +205,9 @@ CASES = {
     "micropost.host_height (exact host)": (
         micropost.host_height,
         lambda d: _post(d, True),
-        lambda kw, v: abs(kw["Hm"]) + abs(kw["Rm"] * math.tan(kw["psi"])) * (1 + math.log(kw["Rring"] / kw["Rm"])),
+        lambda kw, v: (
+            abs(kw["Hm"]) + abs(kw["Rm"] * math.tan(kw["psi"])) * (1 + math.log(kw["Rring"] / kw["Rm"]))
+        ),
         1e-13,
     ),
     "micropost.deviatoric_curvature (exact host)": (
@@ -207,13 +225,21 @@ CASES = {
     "electrostatics.energy (direct)": (
         partial(electrostatics.energy, "charged"),
         _electrostatics,
-        lambda kw, v: math.pi * kw["eps0"] * (kw["qp"] ** 2 + (kw["psi0"] * kw["a"] ** 2) ** 2 + abs(kw["qp"] * kw["psi0"]) * kw["a"] ** 2),
+        lambda kw, v: (
+            math.pi
+            * kw["eps0"]
+            * (kw["qp"] ** 2 + (kw["psi0"] * kw["a"] ** 2) ** 2 + abs(kw["qp"] * kw["psi0"]) * kw["a"] ** 2)
+        ),
         2e-15,
     ),
     "electrostatics.energy (green)": (
         partial(electrostatics.energy, "charged", method="green"),
         _electrostatics,
-        lambda kw, v: math.pi * kw["eps0"] * (kw["qp"] ** 2 + (kw["psi0"] * kw["a"] ** 2) ** 2 + abs(kw["qp"] * kw["psi0"]) * kw["a"] ** 2),
+        lambda kw, v: (
+            math.pi
+            * kw["eps0"]
+            * (kw["qp"] ** 2 + (kw["psi0"] * kw["a"] ** 2) ** 2 + abs(kw["qp"] * kw["psi0"]) * kw["a"] ** 2)
+        ),
         2e-15,
     ),
     "migration.power_law_constant": (migration.power_law_constant, _law, lambda kw, v: abs(v), 2e-15),
@@ -223,20 +249,37 @@ CASES = {
         _reach,
         # the closed form is a difference of two terms, one at L0 and one at L: the error is
         # measured against the time scale L0^4 / 4B (that of the paper's law from L0 to 0)
-        lambda kw, v: abs(v) + kw["L0"] ** 4 / (4 * migration.power_law_constant(**{k: kw[k] for k in ("a", "h", "Rm", "psi", "gamma", "mu", "Cd")})),
+        lambda kw, v: (
+            abs(v)
+            + kw["L0"] ** 4
+            / (
+                4
+                * migration.power_law_constant(
+                    **{k: kw[k] for k in ("a", "h", "Rm", "psi", "gamma", "mu", "Cd")}
+                )
+            )
+        ),
         1e-13,  # its logarithms near the stall radius cancel further
     ),
     "migration.pair_separation": (migration.pair_separation, _pair_law, lambda kw, v: abs(v), 2e-14),
     "asymptotics.composite_height": (
         asymptotics.composite_height,
         _near_post,
-        lambda kw, v: abs(kw["Hm"]) + abs(math.tan(kw["psi"])) * (1 + math.log(kw["L0"] + 2 * kw["a"])) + abs(kw["h_qp"]),
+        lambda kw, v: (
+            abs(kw["Hm"])
+            + abs(math.tan(kw["psi"])) * (1 + math.log(kw["L0"] + 2 * kw["a"]))
+            + abs(kw["h_qp"])
+        ),
         2e-15,
     ),
     "asymptotics.inner_height": (
         asymptotics.inner_height,
         _near_post,
-        lambda kw, v: abs(kw["Hm"]) + abs(math.tan(kw["psi"])) * (1 + math.log(kw["L0"] + 2 * kw["a"])) + abs(kw["h_qp"]),
+        lambda kw, v: (
+            abs(kw["Hm"])
+            + abs(math.tan(kw["psi"])) * (1 + math.log(kw["L0"] + 2 * kw["a"]))
+            + abs(kw["h_qp"])
+        ),
         2e-15,
     ),
 }

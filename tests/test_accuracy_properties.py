@@ -21,7 +21,9 @@ from capsym import bipolar, pair
 def _cases():
     """tests/accuracy_cases.py, shared with the README's table (the tests are no package)."""
     if "accuracy_cases" not in sys.modules:
-        spec = importlib.util.spec_from_file_location("accuracy_cases", Path(__file__).with_name("accuracy_cases.py"))
+        spec = importlib.util.spec_from_file_location(
+            "accuracy_cases", Path(__file__).with_name("accuracy_cases.py")
+        )
         module = importlib.util.module_from_spec(spec)
         sys.modules["accuracy_cases"] = module
         spec.loader.exec_module(module)
@@ -74,7 +76,10 @@ def _exact_force(r12, h1, h2, alpha1, alpha2):
     with mpmath.workdps(50):
         step = mpmath.mpf("1e-12")
         r = mpmath.mpf(r12)
-        up, down = (bipolar.interaction_mp(x, 1.0, h1, h2, alpha1, alpha2, free=True, dps=50) for x in (r + step, r - step))
+        up, down = (
+            bipolar.interaction_mp(x, 1.0, h1, h2, alpha1, alpha2, free=True, dps=50)
+            for x in (r + step, r - step)
+        )
         return -(up - down) / (2 * step)
 
 
@@ -94,7 +99,9 @@ def test_the_switch_to_the_far_field_series_leaves_no_step():
     modes = pair.solve(r12, **kw).modes
     assert modes[0] > 0 and modes[-1] == 0  # the switch lies inside the sweep
     e = pair.energy(r12, **kw)
-    exact = np.array([float(bipolar.interaction_mp(r, 1.0, 1.0, 0.7, 0.3, 0.2, free=True, dps=34)) for r in r12])
+    exact = np.array(
+        [float(bipolar.interaction_mp(r, 1.0, 1.0, 0.7, 0.3, 0.2, free=True, dps=34)) for r in r12]
+    )
     assert np.max(np.abs(e / exact - 1)) < 1e-14
     # the scalar path and the array path switch at the same place
     assert [pair.energy(float(r), **kw) for r in r12] == pytest.approx(e, rel=1e-15, abs=0)
@@ -125,6 +132,6 @@ def test_pair_far_away_underflows_to_zero_without_error(r12):
 
 
 def test_orientations_beyond_float_resolution_are_refused():
-    with pytest.raises(ValueError, match="^alpha1 must be"):
+    with pytest.raises(ValueError, match=r"^alpha1 must be"):
         pair.energy(3.0, a=1.0, h1=1.0, h2=1.0, alpha1=1e308)
     assert np.isfinite(pair.energy(3.0, a=1.0, h1=1.0, h2=1.0, alpha1=1e15))

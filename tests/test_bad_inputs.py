@@ -160,7 +160,7 @@ def _magnitudes(valid, draw):
     angles = {"theta", "theta0", "psi", "alpha", "alpha1", "alpha2", "thetap", "m"}
     out = {}
     for key, value in valid.items():
-        if key in angles or key in MAY_BE_INFINITE and value == math.inf:
+        if key in angles or (key in MAY_BE_INFINITE and value == math.inf):
             out[key] = value
             continue
         exponent = draw(st.integers(-300, 300))
@@ -204,15 +204,15 @@ def test_complex_arrays_are_not_truncated():
 
 
 def test_huge_python_integers_are_named():
-    with pytest.raises(ValueError, match="^a must be"):
+    with pytest.raises(ValueError, match=r"^a must be"):
         trapping.trapping_energy(10**400, 1.0, 1.0)
 
 
 def test_mpmath_takes_exact_decimal_strings_but_float64_does_not():
     assert abs(float(trapping.distortion_energy("0.1", "1", dps=30)) - math.pi * 0.01) < 1e-15
-    with pytest.raises(TypeError, match="^h must be a real number"):
+    with pytest.raises(TypeError, match=r"^h must be a real number"):
         trapping.distortion_energy("0.1", 1.0)
-    with pytest.raises(TypeError, match="^h must be a real number"):
+    with pytest.raises(TypeError, match=r"^h must be a real number"):
         trapping.distortion_energy("zero", 1.0, dps=30)
 
 
