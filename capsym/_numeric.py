@@ -213,31 +213,30 @@ def finite(quantity: str, out, inputs: dict | None = None, hint: str = "rescale 
     )
 
 
-#: scalars within these magnitudes cannot overflow a formula of degree <= 10
-_MODERATE_LO, _MODERATE_HI = 1e-30, 1e30
-
-
 def evaluate(section: str, name: str, args: dict[str, tuple[object, Arg]], dps: int | None):
-    """Validate ``args`` and evaluate the generated function ``name`` of ``section``."""
+    """Validate ``args`` and evaluate the generated function ``name`` of ``section``.
+
+    Shapes that do not broadcast are named by the public function's :func:`shapes_named`;
+    a result that is not finite raises :class:`ResultOverflow` (NumPy may warn first).
+    """
     mp = dps is not None
     if mp and (isinstance(dps, bool) or not isinstance(dps, int) or dps < 1):
         raise ValueError(f"dps must be a positive integer number of digits; got {dps!r}")
     values = [arg.validate(key, value, mp) for key, (value, arg) in args.items()]
-    scalar = all(type(v) is np.float64 for v in values)
-    if not scalar:
-        broadcast_shape(dict(zip(args, values, strict=True)))
     if not mp:
-        function: Callable = getattr(importlib.import_module(f"capsym._generated.{section}"), name)
-        if scalar and all(_MODERATE_LO < abs(v) < _MODERATE_HI or v == 0 for v in values):
-            out = function(*values)  # moderate scalars: no overflow to silence, and no errstate cost
+        out = getattr(importlib.import_module(f"capsym._generated.{section}"), name)(*values)
+        if type(out) is np.float64:  # one point: the fast path
+            if math.isfinite(out):
+                return out
         else:
-            with np.errstate(all="ignore"):  # overflow is reported below, by name
-                out = function(*values)
-        out = out[()] if np.ndim(out) == 0 else out
+            out = out[()] if np.ndim(out) == 0 else out
+            if np.isfinite(out).all():
+                return out
         inputs = dict(zip(args, values, strict=True))
         return finite(f"{section}.{name}", out, inputs, "rescale the units, or use dps= for mpmath")
     import mpmath
 
+    broadcast_shape(dict(zip(args, values, strict=True)))
     function = getattr(importlib.import_module(f"capsym._generated.{section}_mp"), f"{name}_mp")
     with mpmath.workdps(dps):
         arrays = np.broadcast_arrays(*values)

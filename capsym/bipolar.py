@@ -413,7 +413,7 @@ def _scalar_interaction(r12, a, h1, h2, alpha1, alpha2, free, tol):
     e = (a / r12).real
     if free and e <= FAR_TRY:
         energy, error = far_field(r12, a, h1, h2, alpha1, alpha2)
-        if _far_served(e, error, energy, tol):
+        if e <= FAR_FIELD or error <= min(tol, SWITCH_TOL) * abs(energy):  # _far_served, inline
             return energy, float(error), 0
     s = (
         strip_half_width(r12, a)

@@ -200,6 +200,8 @@ def annulus_green(L, theta, Lp, thetap, *, Rm, Rring, tol=1e-15, terms=None, err
     theta, thetap = _FINITE.validate("theta", theta, mp=False), _FINITE.validate("thetap", thetap, mp=False)
     broadcast_shape({"L": L, "theta": theta, "Lp": Lp, "thetap": thetap})
     L, theta, Lp, thetap = np.broadcast_arrays(L, theta, Lp, thetap)
+    if not 1e-30 < Rm < Rring < 1e30:  # G is scale-free: extreme units are taken out first
+        L, Lp, Rm, Rring = L / Rring, Lp / Rring, Rm / Rring, 1.0
     value, bound, _ = _green_parts(L, theta, Lp, thetap, Rm, Rring, tol, terms, regular=False)
     same = (L == Lp) & (np.cos(theta - thetap) == 1)
     value = np.where(same, np.inf, value)  # the source point itself: the log singularity, exactly

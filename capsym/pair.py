@@ -175,7 +175,8 @@ def _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
         raise ValueError(f"tol must be a number in [1e-15, 1); got {tol!r}")
     point = (r12, a, h1, h2, alpha1, alpha2, gamma)
     if (
-        all(type(x) is float and math.isfinite(x) for x in point)
+        type(r12) is float is type(a) is type(h1) is type(h2) is type(alpha1) is type(alpha2) is type(gamma)
+        and math.isfinite(r12 + a + h1 + h2 + alpha1 + alpha2 + gamma)  # else the checks below
         and a > 0
         and r12 - 2 * a >= MIN_GAP * a
         and gamma > 0
@@ -245,7 +246,14 @@ def solve(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
 
 
 def _interaction(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order=4, bound=True):
+    from capsym import bipolar
+
     try:
+        if method != "reflections":
+            e, err, modes = bipolar.interaction(
+                r12, a, h1, h2, alpha1, alpha2, free=method == "free", tol=tol
+            )
+            return gamma * e, gamma * err, modes
         return _interaction_unguarded(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol, order, bound)
     except (OverflowError, ZeroDivisionError) as err:  # Python floats overflow by raising
         point = {"r12": r12, "h1": h1, "h2": h2, "gamma": gamma}
@@ -290,7 +298,11 @@ def energy(
     Parameters
     ----------
     r12 : array_like
-        Centre distance (L), > 2a.
+        Centre distance (L).  The exact methods need the gap (r12 - 2a) / a >= ``MIN_GAP``
+        (1e-6; a ValueError below it: the mode count grows without bound as the gap
+        closes, while the free energy has converged to within about 0.55 sqrt(gap) of its
+        contact value); "paper" also needs r12 <= ``MAX_PAPER`` a.  Far away the energy
+        underflows to 0.
     a : array_like
         Contact-line radius (L), > 0.
     h1, h2 : array_like
@@ -302,13 +314,16 @@ def energy(
     method : {"free", "paper", "reflections"}
         See the module docstring.
     tol : float
-        Relative tolerance of the exact methods on the interaction energy.  Free particles
-        take the far-field series where its error estimate is below ``tol`` of the energy;
-        elsewhere the number of modes follows from the gap and ``tol`` scaled to the
-        interaction (``capsym.bipolar.modes``, ``capsym.bipolar.direct_tol``).  Measured at
-        the default: at most 3e-11 relative error at gaps 1e-3 a to 1e3 a.
+        Relative tolerance of the exact methods on the interaction energy, in [1e-15, 1).
+        Free particles take the far-field series where its error estimate is below
+        min(``tol``, 3e-14) of the energy (from r12 ~ 7a: there the two methods agree to
+        ~1e-15, so the switch leaves no step); elsewhere the number of modes follows from
+        the gap and ``tol`` scaled to the interaction (``capsym.bipolar.modes``,
+        ``capsym.bipolar.direct_tol``).
     error : bool
-        Also return the error estimate.
+        Also return the error estimate, a bound on |error| (truncation plus rounding).  For
+        "reflections" it is measured against the exact free solution (so it bounds the
+        far-field approximation's error at every gap; it costs one exact solve).
     order : int
         For method "reflections": the highest power of a/r12 kept (4 to 26; 4 is the
         method of reflections, higher orders the exact far-field series).
@@ -316,6 +331,15 @@ def energy(
     Returns
     -------
     ndarray or float (and its error estimate if ``error``)
+
+    Raises
+    ------
+    TypeError
+        An argument that is not a real number (None, str, bool, complex).
+    ValueError
+        An argument out of range (named), a gap below ``MIN_GAP``, shapes that do not
+        broadcast; :class:`capsym._numeric.ResultOverflow` (a ValueError) when the energy
+        is beyond float64 (amplitudes near 1e154).
 
     Examples
     --------
@@ -326,9 +350,11 @@ def energy(
     """
     args = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
     e, err, _ = _interaction(*args, method, tol, order, bound=error)
-    point = {"r12": args[0], "h1": args[2], "h2": args[3], "gamma": args[6]}
-    e = finite("pair.energy", e, point)
-    return (e, finite("the error estimate of pair.energy", err, point)) if error else e
+    if not (type(e) is float or type(e) is np.float64) or not math.isfinite(e):  # the fast path
+        e = finite("pair.energy", e, {"r12": args[0], "h1": args[2], "h2": args[3], "gamma": args[6]})
+    if not error:
+        return e
+    return e, finite("the error estimate of pair.energy", err, {"r12": args[0], "h1": args[2], "h2": args[3]})
 
 
 @shapes_named
