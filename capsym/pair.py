@@ -41,10 +41,12 @@ __all__ = ["MIN_GAP", "energy", "force", "reflections_energy", "solve", "torque"
 
 #: the smallest gap (r12 - 2a) / a the exact methods accept.  The mode count grows as
 #: ln(1/tol) / (4 sqrt(gap)): 16,384 modes (a few ms) at this gap, and without bound below
-#: it.  The free energy has converged there: it changes by about 0.55 sqrt(gap) (relative
-#: 1e-3 from gap 1e-6 to contact, measured); the printed problem's energy grows as
-#: 1/sqrt(gap).  The small-slope model itself needs the gap to be large against the
-#: contact-line heights |h1| + |h2| long before this.
+#: it.  The free energy tends to a finite contact value as E0 + c sqrt(gap), c set by the
+#: mismatch of the contact lines' heights where they nearly touch: from this gap to contact
+#: it changes by 5e-6 to 1.4e-2 of itself in the cases measured (h2/h1 = 1, -1, 0.7, 0.1).
+#: The small-slope model itself needs the gap large against that mismatch / a, so it is
+#: outside its validity nearer contact than that anyway.  The printed problem's energy
+#: grows as 1 / sqrt(gap).
 MIN_GAP = 1e-6
 #: the largest r12 / a of method "paper" (the free method's far-field series has no limit)
 MAX_PAPER = 1e100
@@ -197,8 +199,8 @@ def _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol):
     if method != "reflections" and np.any(r12 - 2 * a < MIN_GAP * a):
         raise ValueError(
             f"the gap (r12 - 2a) / a must be >= MIN_GAP = {MIN_GAP:g} for the exact methods: below it"
-            " the mode count has no bound, and the free energy has converged to its contact value"
-            " within about 0.55 sqrt(gap) (relative)"
+            " the mode count has no bound (the energy tends to its contact value as sqrt(gap);"
+            " see pair.MIN_GAP)"
         )
     values = [
         arg.validate(n, v, False)
@@ -300,8 +302,8 @@ def energy(
     r12 : array_like
         Centre distance (L).  The exact methods need the gap (r12 - 2a) / a >= ``MIN_GAP``
         (1e-6; a ValueError below it: the mode count grows without bound as the gap
-        closes, while the free energy has converged to within about 0.55 sqrt(gap) of its
-        contact value); "paper" also needs r12 <= ``MAX_PAPER`` a.  Far away the energy
+        closes, while the free energy tends to its contact value as sqrt(gap), see
+        ``MIN_GAP``); "paper" also needs r12 <= ``MAX_PAPER`` a.  Far away the energy
         underflows to 0.
     a : array_like
         Contact-line radius (L), > 0.
@@ -363,7 +365,10 @@ def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
 
     Computed by a complex step in r12 through the whole solution, so there is no
     finite-difference error.  The truncated terms ~ m^3 e^{-4ms} change by 4m per unit of
-    s, so the error estimate is 4 M (energy error) ds/dr12, with s = arccosh(r12 / 2a).
+    s, so the error estimate is 4 M (energy error) ds/dr12, with s = arccosh(r12 / 2a);
+    where the far-field series serves, its neglected terms (a/r12)^(2k), k >= 14, change by
+    2k / r12 per unit r12, and the estimate is (2 / r12)(14 + 1 / (1 - 4 (a/r12)^2)) times
+    the energy's.  For "reflections" it is measured against the exact free force.
     """
     r12, a, h1, h2, alpha1, alpha2, gamma = _validated(r12, a, h1, h2, alpha1, alpha2, gamma, method, tol)
     step = _STEP * np.asarray(r12, dtype=float)
@@ -376,9 +381,13 @@ def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
         return f, np.abs(f - exact) + exact_err
     half = np.asarray(r12) / (2 * np.asarray(a))
     ds_dr = 1 / (2 * np.asarray(a) * np.sqrt((half - 1) * (half + 1)))
-    return f, finite(
-        "the error estimate of pair.force", 4 * modes * err * ds_dr + 4 * _EPS * np.abs(f), point
-    )
+    # where the far-field series served (modes 0) its neglected terms (a/r12)^(2k), k >= 14,
+    # change by 2k/r12 per unit r12: the geometric tail's sum of 2k t_k is below
+    # (2/r12)(14 + 1/(1 - 4 (a/r12)^2)) times that of the t_k
+    x4 = 4 * (np.asarray(a) / np.asarray(r12)) ** 2
+    far = (np.asarray(modes) == 0) * (2 / np.asarray(r12)) * (_DERIVED_ORDERS // 2 + 1 + 1 / (1 - x4))
+    estimate = (4 * modes * ds_dr + far) * err + 4 * _EPS * np.abs(f)
+    return f, finite("the error estimate of pair.force", estimate, point)
 
 
 @shapes_named

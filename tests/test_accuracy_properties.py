@@ -83,13 +83,22 @@ def _exact_force(r12, h1, h2, alpha1, alpha2):
         return -(up - down) / (2 * step)
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=16, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.floats(-2.0, 2.0).map(lambda e: 10.0**e), AMPLITUDE, AMPLITUDE, ORIENTATION, ORIENTATION)
 def test_pair_force_estimate_bounds_its_error(gap, h1, h2, alpha1, alpha2):
     r12 = 2.0 + 2.0 * gap
     f, err = pair.force(r12, a=1.0, h1=h1, h2=h2, alpha1=alpha1, alpha2=alpha2)
     exact = float(_exact_force(r12, h1, h2, alpha1, alpha2))
-    assert abs(f - exact) <= err + 1e-14 * abs(exact), (r12, f, exact, err)
+    assert abs(f - exact) <= err, (r12, f, exact, err)
+
+
+@pytest.mark.parametrize("r12", [7.0, 7.5, 8.0, 20.0])
+def test_the_far_field_force_estimate_counts_its_truncation(r12):
+    """Where the far-field series serves, the force's estimate includes the derivative of
+    the neglected terms (it was the rounding alone, exceeded 12 times at r12 = 7)."""
+    f, err = pair.force(r12, a=1.0, h1=1.0, h2=0.7, alpha1=0.3, alpha2=0.2)
+    assert pair.solve(r12, a=1.0, h1=1.0, h2=0.7, alpha1=0.3, alpha2=0.2).modes == 0
+    assert abs(f - float(_exact_force(r12, 1.0, 0.7, 0.3, 0.2))) <= err
 
 
 def test_the_switch_to_the_far_field_series_leaves_no_step():
