@@ -62,6 +62,8 @@ def _radii(Rm, Rring) -> tuple[float, float]:
     Rring = _scalar("Rring", Rring)
     if not Rring > Rm:
         raise ValueError(f"Rring must be > Rm = {Rm:g}; got {Rring:g}")
+    if not Rm / Rring >= 1e-300:  # the series are in powers of Rm / Rring
+        raise ValueError(f"Rring / Rm must be <= 1e300; got {Rring / Rm:g}")
     return Rm, Rring
 
 
@@ -202,7 +204,11 @@ def annulus_green(L, theta, Lp, thetap, *, Rm, Rring, tol=1e-15, terms=None, err
     L, theta, Lp, thetap = np.broadcast_arrays(L, theta, Lp, thetap)
     if not 1e-30 < Rm < Rring < 1e30:  # G is scale-free: extreme units are taken out first
         L, Lp, Rm, Rring = L / Rring, Lp / Rring, Rm / Rring, 1.0
-    value, bound, _ = _green_parts(L, theta, Lp, thetap, Rm, Rring, tol, terms, regular=False)
+    try:
+        value, bound, _ = _green_parts(L, theta, Lp, thetap, Rm, Rring, tol, terms, regular=False)
+    except (OverflowError, ZeroDivisionError):  # Python floats overflow by raising
+        value = bound = np.nan
+        finite("annulus_green", np.nan, {"L": L, "Lp": Lp})  # raises, naming the point
     same = (L == Lp) & (np.cos(theta - thetap) == 1)
     value = np.where(same, np.inf, value)  # the source point itself: the log singularity, exactly
     finite("annulus_green", np.where(same, 0.0, value), {"L": L, "Lp": Lp})

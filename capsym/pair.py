@@ -378,7 +378,7 @@ def force(r12, *, a, h1, h2, alpha1=0.0, alpha2=0.0, gamma=1.0, method="free", t
     f = finite("pair.force", f, point)
     if method == "reflections":  # measured against the exact free force, as for the energy
         exact, exact_err = force(r12, a=a, h1=h1, h2=h2, alpha1=alpha1, alpha2=alpha2, gamma=gamma, tol=tol)
-        return f, np.abs(f - exact) + exact_err
+        return f, finite("the error estimate of pair.force", np.abs(f - exact) + exact_err, {"r12": r12})
     half = np.asarray(r12) / (2 * np.asarray(a))
     ds_dr = 1 / (2 * np.asarray(a) * np.sqrt((half - 1) * (half + 1)))
     # where the far-field series served (modes 0) its neglected terms (a/r12)^(2k), k >= 14,
@@ -408,5 +408,8 @@ def torque(
         kw = {"a": a, "h1": h1, "h2": h2, "gamma": gamma, "tol": tol, "particle": particle}
         angles = (np.real(alpha1), np.real(alpha2))
         exact, exact_err = torque(r12, alpha1=angles[0], alpha2=angles[1], **kw)
-        return t, np.abs(t - exact) + exact_err
-    return t, 2 * err + 4 * _EPS * np.abs(t)  # the data are linear in cos, sin 2 alpha_j
+        return t, finite("the error estimate of pair.torque", np.abs(t - exact) + exact_err, {"r12": r12})
+    estimate = 2 * err + 4 * _EPS * np.abs(t)  # the data are linear in cos, sin 2 alpha_j
+    return t, finite(
+        "the error estimate of pair.torque", estimate, {"r12": r12, "h1": h1, "h2": h2, "gamma": gamma}
+    )

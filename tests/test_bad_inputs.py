@@ -168,7 +168,7 @@ def _magnitudes(valid, draw):
     return out
 
 
-@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(sorted(CASES)), st.data())
 def test_extreme_magnitudes_give_a_finite_result_or_a_named_error(name, data):
     function, valid = CASES[name]
