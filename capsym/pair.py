@@ -40,7 +40,7 @@ from capsym._numeric import ANGLE, ANGLE_MAX, Arg, broadcast_shape, evaluate, fi
 __all__ = ["MIN_GAP", "energy", "force", "reflections_energy", "solve", "torque"]
 
 #: the smallest gap (r12 - 2a) / a the exact methods accept.  The mode count grows as
-#: ln(1/tol) / (4 sqrt(gap)): 16,384 modes (a few ms) at this gap, and without bound below
+#: ln(1/tol) / (4 sqrt(gap)): 16,384 modes (about 5 ms) at this gap, and without bound below
 #: it.  The free energy tends to a finite contact value as E0 + c sqrt(gap), c set by the
 #: mismatch of the contact lines' heights where they nearly touch: from this gap to contact
 #: it changes by 5e-6 to 1.4e-2 of itself in the cases measured (h2/h1 = 1, -1, 0.7, 0.1).
