@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from capsym._numeric import Arg
+from capsym._numeric import Arg, broadcast_shape, finite, shapes_named
 
 __all__ = [
     "PostParticleSolution",
@@ -99,6 +99,7 @@ def _points(X, Y, Rm, mp=False, scene=None) -> tuple:
     return X, Y
 
 
+@shapes_named
 def host_height(X, Y, *, Rm, psi, Hm=0.0):
     """The host interface around the micropost, Hm - Rm tan(psi) ln(L / Rm) (eq. host-1).
 
@@ -113,9 +114,11 @@ def host_height(X, Y, *, Rm, psi, Hm=0.0):
     Rm = _POSITIVE.validate("Rm", Rm, False)
     psi = _ANGLE.validate("psi", psi, False)
     Hm = _REAL.validate("Hm", Hm, False)
+    broadcast_shape({"X": X, "Y": Y, "Rm": Rm, "psi": psi, "Hm": Hm})
     X, Y = _points(X, Y, Rm)
-    out = host(np.hypot(X, Y), Hm, Rm, psi)
-    return _scalar(out)
+    with np.errstate(all="ignore"):
+        out = host(np.hypot(X, Y), Hm, Rm, psi)
+    return finite("asymptotics.host_height", _scalar(out), {"X": X, "Y": Y})
 
 
 def _local(X, Y, s):
@@ -164,6 +167,7 @@ def _evaluate(X, Y, *, a, h_qp, L0, Rm, psi, Hm, alpha, dps, common=True):
     if mp and (not isinstance(dps, int) or dps < 1):
         raise ValueError(f"dps must be a positive integer number of digits; got {dps!r}")
     s = _scene(a, h_qp, L0, Rm, psi, Hm, alpha)
+    broadcast_shape({"X": X, "Y": Y, **s})
     X, Y = _points(X, Y, s["Rm"], scene=s)
     X, Y = np.broadcast_arrays(X, Y)
     return s, X, Y, *_parts(X, Y, s, mp, dps, common)
@@ -181,6 +185,7 @@ def _sum(terms, upto: int, scale, dps):
     return _scalar(out)
 
 
+@shapes_named
 def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, error=False, dps=None):
     """The uniformly valid composite height h^uv = h_host + eta (eq. uvs) at the points (X, Y).
 
@@ -223,6 +228,8 @@ def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, 
         X, Y, a=a, h_qp=h_qp, L0=L0, Rm=Rm, psi=psi, Hm=Hm, alpha=alpha, dps=dps, common=False
     )
     out = _scalar(host + _sum(eta, order, s["a"], dps))
+    if dps is None:
+        out = finite("asymptotics.composite_height", out, {"X": X, "Y": Y})
     if not error:
         return out
     q = s["a"] ** 2 / (s["L0"] * np.hypot(X - s["L0"], Y))
@@ -231,6 +238,7 @@ def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, 
     return out, (bound[()] if np.ndim(bound) == 0 else bound)
 
 
+@shapes_named
 def inner_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, dps=None):
     """The inner solution of the given order, in the outer frame: Z_0 + epsilon x + a h~^inner.
 
@@ -249,9 +257,11 @@ def inner_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, dps=
     s, X, Y, eta, common, _ = _evaluate(
         X, Y, a=a, h_qp=h_qp, L0=L0, Rm=Rm, psi=psi, Hm=Hm, alpha=alpha, dps=dps
     )
-    return _sum(common, order + 1, s["a"], dps) + _sum(eta, order, s["a"], dps)
+    out = _sum(common, order + 1, s["a"], dps) + _sum(eta, order, s["a"], dps)
+    return out if dps is not None else finite("asymptotics.inner_height", out, {"X": X, "Y": Y})
 
 
+@shapes_named
 def image_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0):
     """The exact height of the particle in the host, the post's pinning not re-imposed:
 
@@ -269,7 +279,7 @@ def image_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0):
     quadrupole = s["h_qp"] * ratio * np.cos(2 * (np.angle(z) - s["alpha"]))
     tail = s["Rm"] * np.tan(s["psi"]) * (np.log(np.abs(1 + w)) - w.real)
     out = host_height(X, Y, Rm=s["Rm"], psi=s["psi"], Hm=s["Hm"]) + quadrupole + tail
-    return _scalar(out)
+    return finite("asymptotics.image_height", _scalar(out), {"X": X, "Y": Y})
 
 
 # -- the reference: the post pinned as well ----------------------------------------------------
@@ -294,6 +304,9 @@ class PostParticleSolution:
     shift: float
     error: float
     residual: float
+    #: False when the multipole count reached its cap (``max_terms``) before the change fell
+    #: below ``tol``: ``error`` is then the last change, an estimate only
+    converged: bool = True
 
     def __call__(self, X, Y):
         s = self.scene
@@ -333,12 +346,20 @@ def _solve(s: dict, n: int):
     return solution[:-1], solution[-1]
 
 
-def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, max_terms=512):
+#: the cap on the multipoles about each centre: the least-squares matrix has
+#: (8n + 16) x (4n + 2) entries, 2 MB and a few seconds at n = 128 on a loaded core
+MAX_TERMS = 128
+
+
+def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, max_terms=MAX_TERMS):
     """Solve the host-plus-particle problem with the post pinned, to an estimated ``tol``.
 
     Least-squares collocation on both circles with n multipoles about each, n doubled from 8
     until the height on the boundaries and around the particle changes by less than ``tol``
-    times |h_qp| + |Rm tan psi| (a scale of the disturbance).  Scalar scene only.
+    times |h_qp| + |Rm tan psi| (a scale of the disturbance), or until n would exceed
+    ``max_terms`` (at most :data:`MAX_TERMS`); then ``converged`` is False and ``error``
+    is the last change.  A particle close to the post needs many multipoles (they converge
+    as ((L0 - Rm - a) / a)-dependent powers).  Scalar scene only.
 
     Examples
     --------
@@ -351,8 +372,8 @@ def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, ma
     if any(np.ndim(v) for v in s.values()):
         raise ValueError("reference_solution takes a scalar scene (one particle, one post)")
     s = {k: float(v) for k, v in s.items()}
-    if not tol > 0:
-        raise ValueError(f"tol must be positive; got {tol!r}")
+    tol = float(Arg(1e-15, 1.0).validate("tol", tol, False))
+    max_terms = int(Arg(8, MAX_TERMS, integer=True).validate("max_terms", max_terms, False))
     scale = abs(s["h_qp"]) + abs(s["Rm"] * math.tan(s["psi"])) or 1.0
     t = 2 * np.pi * np.arange(97) / 97
     probe = (
@@ -374,6 +395,7 @@ def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, ma
     fine = 2 * np.pi * np.arange(1001) / 1001
     on_particle = (s["L0"] + s["a"] * np.cos(fine), s["a"] * np.sin(fine))
     on_post = (s["Rm"] * np.cos(fine), s["Rm"] * np.sin(fine))
+    converged = change < tol * scale
     solution = PostParticleSolution(s, n, coefficients, float(coefficients[0]), float(shift), change, 0.0)
     z0 = host_height(s["L0"], 0.0, Rm=s["Rm"], psi=s["psi"], Hm=s["Hm"])
     line = (
@@ -386,7 +408,9 @@ def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, ma
         float(np.max(np.abs(solution(*on_particle) - line))),
         float(np.max(np.abs(solution(*on_post) - s["Hm"]))),
     )
-    return PostParticleSolution(s, n, coefficients, float(coefficients[0]), float(shift), change, misfit)
+    return PostParticleSolution(
+        s, n, coefficients, float(coefficients[0]), float(shift), change, misfit, converged
+    )
 
 
 # -- speed against error ---------------------------------------------------------------------
