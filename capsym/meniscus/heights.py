@@ -17,24 +17,15 @@ and returns the pinned height there (length).  The helpers build the data people
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from capsym.meniscus.shapes import Ellipse, Shape
+from capsym.meniscus.shapes import _real as _number
 
 __all__ = ["Height", "as_height", "elliptic_quadrupole", "fourier", "quadrupole", "samples", "undulation"]
-
-
-def _number(name: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise TypeError(f"{name} must be a real number; got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite; got {value}")
-    return value
 
 
 class Height:

@@ -26,18 +26,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from capsym.meniscus.shapes import Circle, _point
+from capsym.meniscus.shapes import Circle, _point, _real
 
 __all__ = ["Harmonic", "Host", "Micropost", "Planar", "Saddle", "Tilt"]
-
-
-def _real(name, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise TypeError(f"{name} must be a real number; got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite; got {value}")
-    return value
 
 
 class Host:
