@@ -167,13 +167,30 @@ class Session:
         stored = {
             k: (_source_key(registry[k].func.__module__), r)
             for k, r in self._results.items()
-            if k in registry
+            if k in registry and _survives_pickling(r)
         }
         path = _results_path(self._cache_path)
         tmp = path.with_suffix(".tmp")
         with tmp.open("wb") as f:
             pickle.dump({**self._stored, **stored}, f, protocol=pickle.HIGHEST_PROTOCOL)
         tmp.replace(path)
+
+
+def _survives_pickling(result: Result) -> bool:
+    """Whether a result comes back from a pickle as it went in.
+
+    SymPy rebuilds an expression through its constructors, which evaluate: an unevaluated
+    floor(29032809987/16465619974) (a step that shows a rounding) comes back as 1.  A result
+    that would change is not cached, so that a recalled result is always the derived one.
+    """
+    try:
+        back = pickle.loads(pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL))
+    except Exception:  # anything that cannot be pickled is simply not cached
+        return False
+    return all(a.lhs == b.lhs and a.rhs == b.rhs for a, b in zip(result.steps, back.steps, strict=True)) and (
+        result.lhs,
+        result.rhs,
+    ) == (back.lhs, back.rhs)
 
 
 def _results_path(cache: Path) -> Path:

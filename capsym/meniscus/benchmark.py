@@ -4,7 +4,8 @@ Errors: two free circles against the exact bipolar series (``capsym.pair``, an i
 method); ellipses and rounded rectangles against the same solver with 2.25 times the nodes
 of the finest row (self-convergence: the spectral rate is what is measured, not an
 independent value).  Times: random non-overlapping crowds of unit disks with random
-quadrupole orientations, gaps down to 0.1 radius, at ``tol=1e-8``, on this machine.
+quadrupole orientations, gaps down to 0.1 radius, at ``tol=1e-8``, on this machine; wall
+and CPU seconds (CPU time is what another load on the machine does not inflate).
 """
 
 from __future__ import annotations
@@ -82,16 +83,25 @@ def _timing_rows(sizes=(2, 10, 30, 100, 300, 1000)):
     rows, points = [], []
     for n in sizes:
         particles = crowd(n)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         sol = solve(particles, tol=1e-8)
-        seconds = time.perf_counter() - start
-        points.append((n, seconds))
+        seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
+        points.append((n, cpu))
         path = (
             "direct"
             if sol.nodes.sum() <= _solver.DIRECT
             else ("GMRES, assembled" if sol.nodes.sum() <= 6000 else "GMRES, FMM")
         )
-        rows.append([n, int(sol.nodes.sum()), path, f"{seconds:.2f}", f"{sol.error / abs(sol.energy):.1e}"])
+        rows.append(
+            [
+                n,
+                int(sol.nodes.sum()),
+                path,
+                f"{seconds:.2f}",
+                f"{cpu:.2f}",
+                f"{sol.error / abs(sol.energy):.1e}",
+            ]
+        )
     n, t = np.array(points).T
     big = n >= 30
     slope = np.polyfit(np.log(n[big]), np.log(t[big]), 1)[0] if big.sum() >= 2 else float("nan")
@@ -103,5 +113,8 @@ def meniscus_table(points: int = 0, sizes=(2, 10, 30, 100, 300, 1000)) -> str:
 
     conv = _table(["case", "nodes per particle", "relative error of the energy"], _convergence_rows())
     rows, slope = _timing_rows(sizes)
-    timing = _table(["N particles", "nodes", "linear solve", "seconds", "estimated relative error"], rows)
-    return f"{conv}\n\n{timing}\n\nmeasured time ~ N^{slope:.2f} from N = 30 on"
+    timing = _table(
+        ["N particles", "nodes", "linear solve", "wall seconds", "CPU seconds", "estimated relative error"],
+        rows,
+    )
+    return f"{conv}\n\n{timing}\n\nCPU time ~ N^{slope:.2f} from N = 30 on"
