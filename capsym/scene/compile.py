@@ -1,0 +1,691 @@
+"""The model ladder: each part of a scene by the cheapest method that meets its share of the tolerance.
+
+Lengths are scaled once by the smallest particle size ``ell`` and energies by gamma ell^2;
+the model converts back to SI (J, N, N m) at its boundary.
+
+Energy (as ``capsym.meniscus``: total, less each particle alone and the undisturbed host):
+
+    E = sum_k E_host(k) + sum_{pairs} E_pair(k, l) + (cluster solves replacing both for their members).
+
+A free circular particle with data h cos 2(phi - alpha) sees, about its centre, the host's
+constant and tilt (absorbed by its heave and tilt) and the host's quadrupole, Q_host; its
+neighbours see the effective quadrupole Q_eff = Q - Q_host (complex, the coefficient of
+e^{2 i phi}; Q = h e^{-2 i alpha}).  In a uniform saddle this superposition is exact (the
+disturbance problem is the planar one with data Q_eff; checked against the meniscus solver
+in ``tests/test_scene.py``), so the pair energy is
+
+    E_pair = (|Q1|^2 + |Q2|^2) R(r) + Re(Q1 Q2 e^{4 i theta}) P(r),
+
+R and P the self and pair parts of ``capsym.pair`` (theta the direction from 1 to 2).
+
+Ladder per pair, each with its error bound:
+
+- neglected, bound |E_pair| <= (|Q1|^2 + |Q2|^2) R(r) + |Q1 Q2| |P(r)| with R, P summed
+  from the exact far-field series (all terms of one sign, so the leading terms
+  12 pi a^4 |h1 h2| / r^4 and 18 pi a^8 (h1^2 + h2^2) / r^8 times the safety factor of the
+  next terms); pairs beyond the neighbour radius are bounded together by a packing sum;
+- the far-field series at the lowest order whose error (``capsym.bipolar.far_field``) fits;
+- the exact pair (``capsym.pair``);
+- a cluster solve (``capsym.meniscus.solve``) where the non-additive (three-body) part's
+  bound does not fit, for particles that are not free circles with quadrupole data, and
+  for unequal radii close together.
+
+Three-body bound: particle j's field Q_j a_j^2 / (z - z_j)^2 has, about particle i, the
+quadrupole 3 Q_j a_j^2 a_i^2 / r_ij^4; free particle i reflects it, and the reflection
+meets particle k with the pair law 12 pi |.| |Q_k| a_i^2 a_k^2 / r_ik^4.  Summed over
+ordered (j, k) and doubled for safety:
+T <= 72 pi sum_i a_i^4 (g_i^2 - g_i,cluster^2), g_i = sum_j |Q_j| a_j^2 / r_ij^4.
+
+Host terms per particle: planar nothing; ``Curved``: ``capsym.curvature.curvature_energy``
+(pinned closure by default); ``Micropost``: the same with the local dc0 (and H0) of the log
+host, or of the Bessel host where the log's error exceeds its share, plus the log host's
+higher modes n >= 3 about the particle, pi gamma s^2 [-ln(1 - x) - x - x^2/2], x = (a/L)^2,
+s = Rm tan psi (each mode n of amplitude s (a/L)^n / n costs pi gamma n A_n^2 on a free disk,
+as the n = 2 mode gives the pinning term pi gamma dc0^2 a^4 / 8).  The post's reflection
+of each particle's field is bounded: the field's local expansion at the post has
+coefficients g_n = (n + 1) |Q_eff| a^2 / L^(n + 2); a pinned post answers mode n >= 1 at a
+cost pi n Rm^(2n) g_n^2 and the constant at 2 pi g_0^2 / ln(Rring / Rm); times 2 for safety.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from capsym import bipolar, curvature, micropost
+from capsym import pair as pairs
+from capsym.meniscus import Circle, Particle, solve
+from capsym.meniscus import Micropost as PostHost
+from capsym.meniscus import Saddle
+from capsym.meniscus.heights import Constant, Undulation, _Sum
+from capsym.scene.model import Curved, Micropost, Scene, SceneError
+
+__all__ = ["Model", "compile"]
+
+_ORDERS = (4, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26)
+#: pairs closer than this (in particle sizes) are never neglected: the series' safety factor
+#: is computed for a / r <= 1/4
+_NEGLECT_MIN = 4.0
+_THREE_BODY = 72 * math.pi
+_SHARES = {"host": 0.2, "post": 0.2, "neglected": 0.2, "pairs": 0.2, "three-body": 0.2}
+#: candidate cluster thresholds, in sizes (centre distance)
+_CLUSTER_RADII = (2.2, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 11.0, 16.0)
+_MAX_CLUSTER = 40
+
+
+def _quadrupole(p: Particle):
+    """(Q, ok): the data's quadrupole h e^{-2 i alpha} if the particle is a free circle with
+    a constant plus polar quadrupole (what the pair solutions cover)."""
+    if not isinstance(p.shape, Circle) or p.free is not True:
+        return 0j, False
+    parts = p.height.parts if isinstance(p.height, _Sum) else (p.height,)
+    q = 0j
+    for part in parts:
+        if isinstance(part, Constant):
+            continue  # absorbed by the free heave
+        if isinstance(part, Undulation) and part.n in (0, 1):
+            continue  # a constant or tilt: absorbed by the free heave and tilt
+        if isinstance(part, Undulation) and part.n == 2:
+            q += part.amplitude * np.exp(-2j * part.phase)
+            continue
+        return 0j, False
+    return complex(q), True
+
+
+def _data_size(p: Particle) -> float:
+    """Largest |height| on the contact line (sets bounds for particles outside the pair law)."""
+    theta = 2 * np.pi * np.arange(64) / 64
+    return float(np.max(np.abs(p.height.on(p.shape, theta))))
+
+
+@dataclass
+class Model:
+    """A compiled scene: energy (J), forces (N), torques (N m), error bound (J), and the choices made."""
+
+    scene: Scene
+    ell: float
+    unit: float  # gamma ell^2 (J)
+    _energy: float
+    _forces: np.ndarray
+    _torques: np.ndarray
+    _bound: float
+    tol_abs: float
+    budget: dict
+    pairs: dict
+    host: dict
+    clusters: list
+    timings: dict = field(default_factory=dict)
+
+    def energy(self) -> float:
+        """Interaction energy (J): total less the isolated particles and the undisturbed host."""
+        return self._energy * self.unit
+
+    def energy_kT(self) -> float:
+        return self.energy() / self.scene.kT
+
+    def forces(self) -> np.ndarray:
+        """(N, 2) in-plane capillary forces (N)."""
+        return self._forces * (self.unit / self.ell)
+
+    def torques(self) -> np.ndarray:
+        """(N,) torques about the vertical through each centre (N m), counter-clockwise > 0."""
+        return self._torques * self.unit
+
+    @property
+    def error_bound(self) -> float:
+        """A bound on the energy's error (J): the sum of the bounds of every approximation."""
+        return self._bound * self.unit
+
+    def explain(self, as_dict: bool = False):
+        """Every choice: pairs by method, terms dropped with their bounds, the budget's use."""
+        from capsym.scene.explain import explain
+
+        return explain(self, as_dict)
+
+
+# ---------------------------------------------------------------- preparation
+
+
+@dataclass
+class _Prep:
+    z: np.ndarray  # centres (complex, scaled)
+    a: np.ndarray  # sizes
+    Q: np.ndarray  # data quadrupoles
+    ok: np.ndarray  # pair law applies
+    amp: np.ndarray  # largest |data| (for bounds of general particles)
+    inner: np.ndarray  # a disk radius each footprint holds (packing bound)
+    Qhost: np.ndarray
+    dQhost: np.ndarray  # (N, 2): d Qhost / dx, dy
+
+
+def _host_quadrupole(z, a, interface, ell, lc_log):
+    """Q_host at centres z (complex coefficient of e^{2 i phi} on the circle of radius a)."""
+    if interface is None:
+        return np.zeros(len(z), complex)
+    if isinstance(interface, Curved):
+        return interface.dc0 * ell / 4 * a**2 * np.exp(-2j * interface.axis) * np.ones(len(z))
+    w = z - complex(*interface.centre) / ell
+    L, phi = np.abs(w), np.angle(w)
+    dc0 = _post_dc0(L, interface, ell, lc_log)
+    return dc0 / 4 * a**2 * np.exp(-2j * phi)
+
+
+def _post_kw(interface, ell, lc_log):
+    lc = math.inf if lc_log else interface.lc / ell
+    return {"Rm": interface.Rm / ell, "psi": interface.psi, "Hm": interface.Hm / ell, "Rring": interface.Rring / ell, "lc": lc}
+
+
+def _post_dc0(L, interface, ell, lc_log):
+    return micropost.deviatoric_curvature(L, **_post_kw(interface, ell, lc_log))
+
+
+def _prepare(scene: Scene, ell: float, lc_log: bool) -> _Prep:
+    ps = scene.particles
+    z = np.array([complex(*p.shape.centre) for p in ps]) / ell
+    a = np.array([p.shape.size for p in ps]) / ell
+    Qok = [_quadrupole(p) for p in ps]
+    Q = np.array([q for q, _ in Qok]) / ell
+    ok = np.array([k for _, k in Qok])
+    amp = np.array([_data_size(p) for p in ps]) / ell
+    inner = np.array([p.shape.area / (math.pi * p.shape.size) for p in ps]) / ell
+    qh = _host_quadrupole(z, a, scene.interface, ell, lc_log)
+    step = 1e-6
+    dqh = np.column_stack(
+        [
+            (_host_quadrupole(z + d, a, scene.interface, ell, lc_log) - _host_quadrupole(z - d, a, scene.interface, ell, lc_log)) / (2 * step)
+            for d in (step, 1j * step)
+        ]
+    )
+    return _Prep(z, a, Q, ok, amp, inner, qh, dqh)
+
+
+# ---------------------------------------------------------------- host terms
+
+
+def _host_terms(prep: _Prep, scene: Scene, ell: float, share: float):
+    """Per particle host energy, force (complex Fx + i Fy), torque, the bound, and the choice."""
+    n = len(prep.z)
+    E, F, T = np.zeros(n), np.zeros(n, complex), np.zeros(n)
+    iface, closure = scene.interface, scene.closure
+    info = {"kind": "planar", "terms": "none"}
+    if iface is None:
+        return E, F, T, 0.0, info
+    h = np.abs(prep.Q)
+    if isinstance(iface, Curved):
+        alpha = -np.angle(prep.Q) / 2 - iface.axis
+        H0, dc0 = iface.H0 * ell, iface.dc0 * ell
+        E = curvature.curvature_energy(dc0, a=prep.a, h=h, alpha=alpha, H0=H0, closure=closure)
+        T = curvature.curvature_torque(dc0, a=prep.a, h=h, alpha=alpha) * (0.5 if closure == "paper" else 1.0)
+        info = {"kind": "curved", "terms": f"curvature_energy ({closure} closure)", "H0 on pairs": "not modelled" if H0 else "none"}
+        return np.asarray(E, float), F, np.asarray(T, float), 0.0, info
+    w = prep.z - complex(*iface.centre) / ell
+    L, phi = np.abs(w), np.angle(w)
+    s = iface.Rm * math.tan(iface.psi) / ell
+
+    def terms(lc_log):
+        kw = _post_kw(iface, ell, lc_log)
+        dc0 = micropost.deviatoric_curvature(L, **kw)
+        grad = micropost.curvature_gradient(L, **kw)
+        H0 = micropost.mean_curvature(L, **kw)
+        axis = np.where(dc0 >= 0, phi, phi + math.pi / 2)
+        alpha = -np.angle(prep.Q) / 2 - axis
+        e = curvature.curvature_energy(np.abs(dc0), a=prep.a, h=h, alpha=alpha, H0=H0, closure=closure)
+        fr = curvature.curvature_force(np.abs(dc0), np.sign(dc0) * grad, a=prep.a, h=h, alpha=alpha, closure=closure)
+        t = curvature.curvature_torque(np.abs(dc0), a=prep.a, h=h, alpha=alpha) * (0.5 if closure == "paper" else 1.0)
+        if not lc_log:  # the mean-curvature term pi a^4 H0^2 / 4 varies with L
+            d = 1e-5 * L
+            Hp = micropost.mean_curvature(L + d, **kw)
+            Hm = micropost.mean_curvature(L - d, **kw)
+            fr = fr - math.pi * prep.a**4 * H0 * (Hp - Hm) / (2 * d) / 2
+        x = (prep.a / L) ** 2
+        e3 = math.pi * s**2 * (-np.log1p(-x) - x - x**2 / 2)
+        fr3 = math.pi * s**2 * 2 * x**3 / ((1 - x) * L)
+        return np.asarray(e + e3, float), np.asarray(fr + fr3, float), np.asarray(t, float)
+
+    e_log, fr, t = terms(True)
+    host_error, kind = 0.0, "log"
+    if math.isfinite(iface.lc):
+        e_bes, fr_b, t_b = terms(False)
+        gap = float(np.sum(np.abs(e_log - e_bes)))
+        if gap > share:
+            e_log, fr, t, kind = e_bes, fr_b, t_b, "Bessel"
+        else:
+            host_error = gap
+    E, T = e_log, t
+    F = (fr - 1j * T / L) * np.exp(1j * phi)  # tangential: E depends on alpha - phi
+    info = {
+        "kind": "micropost",
+        "host": kind,
+        "terms": f"curvature_energy ({closure} closure) at the local dc0, H0; the log host's modes n >= 3",
+        "log host error": host_error,
+    }
+    return E, F, T, host_error, info
+
+
+def _post_bounds(prep: _Prep, iface, ell):
+    """Bound on each particle's reflection by the pinned post (see the module docstring)."""
+    w = prep.z - complex(*iface.centre) / ell
+    L = np.abs(w)
+    Rm, Rring = iface.Rm / ell, iface.Rring / ell
+    q = np.where(prep.ok, np.abs(prep.Q - prep.Qhost), prep.amp)
+    g0 = q * prep.a**2 / L**2
+    x = (Rm / L) ** 2
+    n = np.arange(1, 200)[:, None]
+    modes = np.sum(n * (n + 1) ** 2 * x**n, axis=0)
+    log = 0.0 if not math.isfinite(Rring) else 2 * math.pi / math.log(Rring / Rm)
+    return 2 * (log * g0**2 + math.pi * g0**2 * modes)
+
+
+# ---------------------------------------------------------------- pairs
+
+
+def _far_RP(r, a, order):
+    """R, P and their errors from the far-field series (per unit amplitudes)."""
+    one, zero = np.ones_like(r), np.zeros_like(r)
+    R, eR = bipolar.far_field(r, a, one, zero, zero, zero, order)
+    S, eS = bipolar.far_field(r, a, one, one, zero, zero, order)
+    return R, S - 2 * R, eR, eS + 2 * eR
+
+
+def _neglect_bound(r, a, q1, q2):
+    R, P, eR, eP = _far_RP(r, a, bipolar.SERIES_ORDER)
+    return (q1**2 + q2**2) * (np.abs(R) + eR) + q1 * q2 * (np.abs(P) + eP)
+
+
+def _tail(prep: _Prep, rc: float) -> float:
+    """Bound on all pairs farther apart than rc (not enumerated): a packing sum.
+
+    Footprints hold disjoint disks of radius ``inner`` about their centres, so the centres
+    beyond rc number at most (area) / (pi inner^2) per area, and sum_j r^-p over them is at
+    most (2 / inner^2) [u^(2-p)/(p-2) + a u^(1-p)/(p-1)], u = rc - 2 a_max.
+    """
+    amax = prep.a.max()
+    if rc <= 2 * amax:
+        return math.inf
+
+    def packing(p):
+        return _packing(prep, rc, p)
+
+    q = np.where(prep.ok, np.abs(prep.Q - prep.Qhost), prep.amp)
+    qmax = q.max()
+    e = np.array([rc])
+    R, P, eR, eP = _far_RP(e, np.array([amax]), bipolar.SERIES_ORDER)
+    # R(r) <= R(rc) (rc/r)^8 and |P(r)| <= |P(rc)| (rc/r)^4 (one-signed series in (a/r)^2)
+    per = 2 * q.sum() * qmax * (R[0] + eR[0]) * rc**8 * packing(8) + q.sum() * qmax * (abs(P[0]) + eP[0]) * rc**4 * packing(4)
+    return float(per / 2 * 2)  # each pair counted twice, the self part for both members
+
+
+def _packing(prep, rc, p):
+    """sum_j r_j^-p over centres beyond rc, bounded by their packing (see ``_tail``)."""
+    amax, inner = prep.a.max(), prep.inner.min()
+    u = rc - 2 * amax
+    return 2 / inner**2 * (u ** (2 - p) / (p - 2) + amax * u ** (1 - p) / (p - 1))
+
+
+def _pair_values(method, order, r, a, q1, q2, theta):
+    """Energy, dE/dr, dE/dtheta, the two Wirtinger derivatives, and the error, per pair."""
+    one, zero = np.ones_like(r), np.zeros_like(r)
+    if method == "series":
+        R, P, eR, eP = _far_RP(r, a, order)
+        kw = {"method": "reflections", "order": order}
+    else:
+        R, eR = pairs.energy(r, a=a, h1=one, h2=zero, error=True)
+        S, eS = pairs.energy(r, a=a, h1=one, h2=one, error=True)
+        P, eP = S - 2 * R, eS + 2 * eR
+        kw = {}
+    fR, efR = pairs.force(r, a=a, h1=one, h2=zero, **kw)
+    fS, efS = pairs.force(r, a=a, h1=one, h2=one, **kw)
+    dR, dP = -fR, -(fS - 2 * fR)
+    e4 = np.exp(4j * theta)
+    mix = q1 * q2 * e4
+    E = (np.abs(q1) ** 2 + np.abs(q2) ** 2) * R + mix.real * P
+    dE_dr = (np.abs(q1) ** 2 + np.abs(q2) ** 2) * dR + mix.real * dP
+    dE_dth = (4j * mix).real * P
+    W1 = np.conj(q1) * R + q2 * e4 * P / 2
+    W2 = np.conj(q2) * R + q1 * e4 * P / 2
+    err = (np.abs(q1) ** 2 + np.abs(q2) ** 2) * eR + np.abs(q1 * q2) * eP
+    return E, dE_dr, dE_dth, W1, W2, err
+
+
+# ---------------------------------------------------------------- clusters
+
+
+def _components(n, edges):
+    parent = list(range(n))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i, j in edges:
+        ri, rj = find(i), find(j)
+        if ri != rj:
+            parent[ri] = rj
+    groups = {}
+    for i in range(n):
+        groups.setdefault(find(i), []).append(i)
+    return [g for g in groups.values() if len(g) > 1]
+
+
+def _labels(n, groups):
+    label = np.arange(n)
+    for g in groups:
+        label[g] = g[0]
+    return label
+
+
+def _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail=0.0):
+    """72 pi sum_i a_i^4 sum_{j != k} w_ij w_ik over triples not all in one cluster,
+    w_ij = |Q_j| a_j^2 / r_ij^4; g_tail bounds each particle's sum over unenumerated j."""
+    n = len(prep.z)
+    w_ij = qe[j_idx] * prep.a[j_idx] ** 2 / r**4
+    w_ji = qe[i_idx] * prep.a[i_idx] ** 2 / r**4
+
+    def sums(mask):
+        g = np.bincount(i_idx, w_ij * mask, n) + np.bincount(j_idx, w_ji * mask, n)
+        h = np.bincount(i_idx, (w_ij * mask) ** 2, n) + np.bincount(j_idx, (w_ji * mask) ** 2, n)
+        return g, h
+
+    g, h = sums(np.ones(len(r)))
+    gc, hc = sums(cluster_of[i_idx] == cluster_of[j_idx])
+    g = g + g_tail
+    return float(_THREE_BODY * np.sum(prep.a**4 * ((g**2 - h) - (gc**2 - hc))))
+
+
+def _cluster_solve(scene, members, ell, tol_share):
+    iface = scene.interface
+    ps = [scene.particles[k] for k in members]
+    scaled = [Particle(p.shape.moved((0.0, 0.0)), p.height, p.free) for p in ps]
+    scaled = [_scaled(p, ell) for p in scaled]
+    host, container, extra = None, None, 0.0
+    if isinstance(iface, Curved):
+        host = Saddle(iface.dc0 * ell, iface.axis)
+        a = np.array([p.shape.size for p in scaled])
+        extra = float(np.sum(math.pi * a**4 * (iface.H0 * ell) ** 2 / 4))  # the mean-curvature terms, per particle
+    elif isinstance(iface, Micropost):
+        if math.isfinite(iface.lc):
+            raise SceneError("interface.lc: a cluster solve near the post needs lc = inf (the meniscus solver has no gravity)")
+        c = (iface.centre[0] / ell, iface.centre[1] / ell)
+        host = PostHost(iface.Rm / ell, iface.psi, iface.Hm / ell, c)
+        if math.isfinite(iface.Rring):
+            container = Circle(c, iface.Rring / ell)
+    first = solve(scaled, host=host, container=container, tol=1e-6)
+    rel = min(1e-6, max(1e-13, tol_share / max(abs(first.energy), 1e-300)))
+    sol = first if rel >= 1e-6 else solve(scaled, host=host, container=container, tol=rel)
+    return sol, extra
+
+
+def _scaled(p: Particle, ell: float) -> Particle:
+    """The particle with lengths divided by ell (shape and data)."""
+    from capsym.meniscus import Ellipse, Polygon
+    from capsym.meniscus.heights import EllipticQuadrupole, Function
+
+    s = p.shape
+    c = (s.centre[0] / ell, s.centre[1] / ell)
+    if isinstance(s, Circle):
+        shape = Circle(c, s.radius / ell)
+    elif isinstance(s, Ellipse):
+        shape = Ellipse(c, s.a / ell, s.b / ell, s.angle)
+    elif isinstance(s, Polygon):
+        shape = Polygon(np.asarray(s.vertices) / ell, s.corner_radius / ell)
+    else:
+        raise SceneError(f"particles: a {type(s).__name__} footprint is not modelled by scenes")
+
+    def height(hh):
+        if isinstance(hh, _Sum):
+            return _Sum(tuple(height(x) for x in hh.parts))
+        if isinstance(hh, Constant):
+            return Constant(hh.value / ell)
+        if isinstance(hh, Undulation):
+            return Undulation(hh.n, hh.amplitude / ell, hh.phase)
+        if isinstance(hh, EllipticQuadrupole):
+            return EllipticQuadrupole(hh.H / ell)
+        if isinstance(hh, Function):
+            return Function(lambda th, f=hh.function: np.asarray(f(th)) / ell)
+        raise SceneError(f"particles: contact-line data {hh!r} cannot be scaled")
+
+    return Particle(shape, height(p.height), p.free)
+
+
+# ---------------------------------------------------------------- compile
+
+
+def compile(scene: Scene, *, tol=None, relative=None) -> Model:  # noqa: A001 (the issue's name)
+    """Compile a scene into the cheapest model whose error bound meets ``tol``.
+
+    Parameters
+    ----------
+    scene : Scene
+    tol : float, optional
+        Energy tolerance: absolute in J, or relative to the energy with ``relative=True``
+        (defaults: the scene's own ``tol`` and ``relative``).
+    relative : bool, optional
+
+    Returns
+    -------
+    Model
+        ``.energy()`` (J), ``.forces()`` (N, (N, 2)), ``.torques()`` (N m), ``.error_bound``
+        (J, at most the absolute tolerance), ``.explain()``.
+
+    Examples
+    --------
+    >>> from capsym.meniscus import Circle, Particle, quadrupole
+    >>> from capsym.scene import Scene
+    >>> s = Scene([Particle(Circle((0, 0), 1e-5), quadrupole(1e-7)), Particle(Circle((4e-5, 0), 1e-5), quadrupole(1e-7))])
+    >>> m = compile(s, tol=1e-6, relative=True)
+    >>> from capsym import pair
+    >>> exact = pair.energy(4.0, a=1.0, h1=0.01, h2=0.01) * 0.072 * 1e-10
+    >>> bool(abs(m.energy() - exact) <= m.error_bound <= 1e-6 * abs(exact))
+    True
+    """
+    import time
+
+    if not isinstance(scene, Scene):
+        raise SceneError(f"scene: expected a capsym.scene.Scene; got {scene!r}")
+    tol = scene.tol if tol is None else tol
+    relative = scene.relative if relative is None else relative
+    if isinstance(tol, bool) or not isinstance(tol, int | float) or not (math.isfinite(tol) and tol > 0):
+        raise SceneError(f"tol: expected a number > 0; got {tol!r}")
+    if relative and not tol < 1:
+        raise SceneError(f"tol: a relative tolerance must be < 1; got {tol}")
+    t0 = time.perf_counter()
+    sizes = np.array([p.shape.size for p in scene.particles])
+    ell = float(sizes.min())
+    unit = scene.gamma * ell**2
+    iface = scene.interface
+    prep = _prepare(scene, ell, lc_log=not (isinstance(iface, Micropost) and math.isfinite(iface.lc)))
+    n = len(prep.z)
+    qe = np.where(prep.ok, np.abs(prep.Q - prep.Qhost), prep.amp)
+
+    # the scale of the energy, for a relative tolerance: host terms and the nearest pairs' leading terms
+    E_host, F_host, T_host, _, _ = _host_terms(prep, scene, ell, math.inf)
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(np.column_stack([prep.z.real, prep.z.imag]))
+    if relative:
+        near = tree.query_pairs(6 * prep.a.max(), output_type="ndarray")
+        scale = abs(float(np.sum(E_host)))
+        if len(near):
+            i, j = near.T
+            d = prep.z[j] - prep.z[i]
+            a_ij = np.maximum(prep.a[i], prep.a[j])
+            scale = max(scale, abs(float(np.sum(_pair_values("series", 26, np.abs(d), a_ij, prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j], np.angle(d))[0]))))
+        if scale == 0:
+            raise SceneError("tol: a relative tolerance needs a non-zero energy; this scene's is zero to leading order (give an absolute tol)")
+        tol_abs = tol * scale
+    else:
+        tol_abs = tol / unit
+
+    parts = [k for k in _SHARES if not ((k == "host" and iface is None) or (k == "post" and not isinstance(iface, Micropost)))]
+    total = sum(_SHARES[k] for k in parts)
+    share = {k: tol_abs * _SHARES[k] / total for k in parts}
+    spent = dict.fromkeys(parts, 0.0)
+
+    E_host, F_host, T_host, host_err, host_info = _host_terms(prep, scene, ell, share.get("host", math.inf))
+    spent["host"] = host_err if "host" in spent else 0.0
+    post_b = _post_bounds(prep, iface, ell) if isinstance(iface, Micropost) else np.zeros(n)
+
+    # neighbour radius: the tail of unenumerated pairs within half the neglect share
+    span = float(np.ptp(prep.z.real) + np.ptp(prep.z.imag)) + 2 * prep.a.max() + 1
+    rc = max(_NEGLECT_MIN * prep.a.max(), 2.5 * prep.a.max())
+    while rc < span and _tail(prep, rc) > share["neglected"] / 2:
+        rc *= 1.5
+    tail = 0.0 if rc >= span else _tail(prep, rc)
+    ij = tree.query_pairs(rc, output_type="ndarray") if n > 1 else np.zeros((0, 2), int)
+    i_idx, j_idx = (ij[:, 0], ij[:, 1]) if len(ij) else (np.zeros(0, int), np.zeros(0, int))
+    d = prep.z[j_idx] - prep.z[i_idx]
+    r, theta = np.abs(d), np.angle(d)
+    a_pair = np.maximum(prep.a[i_idx], prep.a[j_idx])
+    law = prep.ok[i_idx] & prep.ok[j_idx] & np.isclose(prep.a[i_idx], prep.a[j_idx], rtol=1e-12)
+    bound = _neglect_bound(r, a_pair, qe[i_idx], qe[j_idx])
+    far = r >= _NEGLECT_MIN * a_pair
+    # neglect the smallest bounds first until half the neglect share is used
+    order = np.argsort(np.where(far, bound, np.inf))
+    cum = np.cumsum(bound[order])
+    take = order[: np.searchsorted(cum, share["neglected"] / 2 - tail, side="right")]
+    neglected = np.zeros(len(r), bool)
+    neglected[take[far[take]]] = True
+    spent["neglected"] = float(tail + bound[neglected].sum())
+
+    # clusters: pairs the pair law cannot take, then by distance until the three-body bound fits
+    must = ~neglected & ~law
+    g_tail = 0.0 if rc >= span else float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
+    groups, chosen = [], None
+    for radius in (None, *_CLUSTER_RADII):
+        edges = must if radius is None else must | (~neglected & (r < radius * a_pair))
+        trial = _components(n, zip(i_idx[edges], j_idx[edges], strict=True))
+        if any(len(g) > _MAX_CLUSTER for g in trial):
+            break
+        groups, chosen = trial, radius
+        if _three_body(prep, qe, i_idx, j_idx, r, _labels(n, groups), g_tail) <= share["three-body"]:
+            break
+    # the post: particles whose reflection bound does not fit are solved with it
+    if isinstance(iface, Micropost):
+        member = np.zeros(n, bool)
+        for g in groups:
+            member[g] = True
+        root = np.sqrt(np.where(member, 0.0, post_b))
+        acc, post_members = float(root.sum()), []
+        for k in np.argsort(-root):
+            if acc**2 <= share["post"] or len(post_members) >= _MAX_CLUSTER or root[k] == 0:
+                break
+            post_members.append(int(k))
+            acc -= float(root[k])
+        if post_members:
+            groups = _merge(groups, post_members)
+        spent["post"] = max(acc, 0.0) ** 2  # (sum_k sqrt(B_k))^2: each reflection and its cross terms
+    cluster_of = _labels(n, groups)
+    in_cluster = cluster_of[i_idx] == cluster_of[j_idx]
+    spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail)
+    t1 = time.perf_counter()
+
+    # pairs kept: series at the lowest order within each pair's share, else exact
+    kept = ~neglected & ~in_cluster
+    n_kept = int(kept.sum())
+    per = share["pairs"] / max(n_kept, 1)
+    method = np.full(len(r), "neglected", dtype=object)
+    method[in_cluster] = "cluster"
+    E, F, T = float(np.sum(E_host)), F_host.copy(), T_host.copy()
+    pair_err = 0.0
+    remaining = kept.copy()
+    counts = {}
+    for ordr in _ORDERS:
+        idx = np.flatnonzero(remaining)
+        if not len(idx):
+            break
+        q1, q2 = qe[i_idx[idx]], qe[j_idx[idx]]
+        _, _, _, _, _, e_true = _far_errors(r[idx], a_pair[idx], q1, q2, ordr)
+        fit = idx[e_true <= per]
+        method[fit] = f"series {ordr}"
+        remaining[fit] = False
+    method[remaining] = "exact"
+    for m in sorted(set(method[kept])):
+        idx = np.flatnonzero(kept & (method == m))
+        kind, ordr = ("series", int(m.split()[1])) if m.startswith("series") else ("exact", 0)
+        i, j = i_idx[idx], j_idx[idx]
+        q1, q2 = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
+        e, dr, dth, W1, W2, err = _pair_values(kind, ordr, r[idx], a_pair[idx], q1, q2, theta[idx])
+        E += float(np.sum(e))
+        pair_err += float(np.sum(err))
+        u = np.exp(1j * theta[idx])
+        grad2 = dr * u + dth * 1j * u / r[idx]  # dE/dx2 + i dE/dy2 from the geometry
+        f2 = -grad2
+        # the effective quadrupoles move with the host: dE/dx_k = 2 Re(W_k dQe_k/dx)
+        for side, W, k in ((1, W1, i), (2, W2, j)):
+            dx = 2 * np.real(W * -prep.dQhost[k, 0])
+            dy = 2 * np.real(W * -prep.dQhost[k, 1])
+            geo = f2 if side == 2 else -f2
+            np.add.at(F, k, geo - (dx + 1j * dy))
+            # torque: dQe/dalpha = -2 i Q
+            np.add.at(T, k, -2 * np.real(W * (-2j) * prep.Q[k]))
+        counts[m] = len(idx)
+    spent["pairs"] = pair_err
+
+    # cluster solves: replace their members' host terms and intra-cluster pairs
+    clusters = []
+    for g in groups:
+        sol, extra = _cluster_solve(scene, g, ell, tol_abs * 0.05 / max(len(groups), 1))
+        g = np.asarray(g)
+        E += sol.energy + extra - float(np.sum(E_host[g]))
+        F[g] += sol.forces[:, 0] + 1j * sol.forces[:, 1] - F_host[g]
+        T[g] += sol.torques - T_host[g]
+        clusters.append({"members": [int(k) for k in g], "energy": float(sol.energy), "error": float(sol.error), "nodes": int(np.sum(sol.nodes))})
+        pair_err += float(sol.error)
+    if clusters:
+        spent["clusters"] = float(sum(c["error"] for c in clusters))
+    bound = float(sum(spent.values()))
+    t2 = time.perf_counter()
+    if bound > tol_abs * (1 + 1e-9):
+        raise SceneError(
+            f"tol: {tol:g}{' (relative)' if relative else ' J'} is not reachable: the error bound achieved is "
+            f"{bound * unit:.3g} J ({', '.join(f'{k} {v * unit:.2g}' for k, v in spent.items())}); "
+            "the largest part sets what is achievable"
+        )
+    pair_info = {
+        "neighbour radius": rc * ell,
+        "enumerated": int(len(r)),
+        "neglected": int(neglected.sum()),
+        "unenumerated bound (J)": tail * unit,
+        "cluster": int(in_cluster.sum()),
+        "cluster radius (sizes)": chosen,
+        **{k: int(v) for k, v in sorted(counts.items())},
+    }
+    return Model(
+        scene=scene,
+        ell=ell,
+        unit=unit,
+        _energy=E,
+        _forces=np.column_stack([F.real, F.imag]),
+        _torques=T,
+        _bound=bound,
+        tol_abs=tol_abs * unit,
+        budget={k: {"share (J)": share.get(k, 0.0) * unit, "spent (J)": v * unit} for k, v in spent.items()},
+        pairs=pair_info,
+        host=host_info,
+        clusters=clusters,
+        timings={"plan (s)": t1 - t0, "evaluate (s)": t2 - t1},
+    )
+
+
+def _far_errors(r, a, q1, q2, order):
+    """The far-field series' error at ``order`` for amplitudes q1, q2 (the sixth entry)."""
+    R, P, eR, eP = _far_RP(r, a, order)
+    err = (q1**2 + q2**2) * eR + q1 * q2 * eP
+    return R, P, eR, eP, None, err
+
+
+def _merge(groups, members):
+    """Join ``members`` and every group that shares one of them into a single group."""
+    members = set(members)
+    joined = set(members)
+    rest = []
+    for g in groups:
+        if members & set(g):
+            joined |= set(g)
+        else:
+            rest.append(g)
+    return [*rest, sorted(joined)]
