@@ -50,6 +50,7 @@ cost pi n Rm^(2n) g_n^2 and the constant at 2 pi g_0^2 / ln(Rring / Rm); times 2
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -335,8 +336,11 @@ def _pair_values(method, order, r, a, q1, q2, theta):
         S, eS = pairs.energy(r, a=a, h1=one, h2=one, error=True)
         P, eP = S - 2 * R, eS + 2 * eR
         kw = {}
-    fR, efR = pairs.force(r, a=a, h1=one, h2=zero, **kw)
-    fS, efS = pairs.force(r, a=a, h1=one, h2=one, **kw)
+    with warnings.catch_warnings():
+        # capsym.bipolar stores the complex step's error estimates in a real array (harmless)
+        warnings.simplefilter("ignore", np.exceptions.ComplexWarning)
+        fR, efR = pairs.force(r, a=a, h1=one, h2=zero, **kw)
+        fS, efS = pairs.force(r, a=a, h1=one, h2=one, **kw)
     dR, dP = -fR, -(fS - 2 * fR)
     e4 = np.exp(4j * theta)
     mix = q1 * q2 * e4
@@ -454,7 +458,7 @@ def _scaled(p: Particle, ell: float) -> Particle:
 # ---------------------------------------------------------------- compile
 
 
-def compile(scene: Scene, *, tol=None, relative=None) -> Model:  # noqa: A001 (the issue's name)
+def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # noqa: A001 (the issue's name)
     """Compile a scene into the cheapest model whose error bound meets ``tol``.
 
     Parameters
@@ -506,14 +510,22 @@ def compile(scene: Scene, *, tol=None, relative=None) -> Model:  # noqa: A001 (t
     from scipy.spatial import cKDTree
 
     tree = cKDTree(np.column_stack([prep.z.real, prep.z.imag]))
-    if relative:
-        near = tree.query_pairs(6 * prep.a.max(), output_type="ndarray")
+    if relative and _scale is not None:
+        tol_abs = tol * _scale
+    elif relative:
+        span0 = float(np.ptp(prep.z.real) + np.ptp(prep.z.imag)) + 2 * prep.a.max()
         scale = abs(float(np.sum(E_host)))
-        if len(near):
-            i, j = near.T
-            d = prep.z[j] - prep.z[i]
-            a_ij = np.maximum(prep.a[i], prep.a[j])
-            scale = max(scale, abs(float(np.sum(_pair_values("series", 26, np.abs(d), a_ij, prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j], np.angle(d))[0]))))
+        for reach in (min(span0, 20 * prep.a.max()), span0):
+            near = tree.query_pairs(reach, output_type="ndarray")
+            if len(near):
+                i, j = near.T
+                d = prep.z[j] - prep.z[i]
+                a_ij = np.maximum(prep.a[i], prep.a[j])
+                qi, qj = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
+                lead = _pair_values("series", 26, np.abs(d), a_ij, qi, qj, np.angle(d))[0]
+                scale = max(scale, abs(float(np.sum(lead))))
+            if scale > 0:
+                break
         if scale == 0:
             raise SceneError("tol: a relative tolerance needs a non-zero energy; this scene's is zero to leading order (give an absolute tol)")
         tol_abs = tol * scale
@@ -555,8 +567,13 @@ def compile(scene: Scene, *, tol=None, relative=None) -> Model:  # noqa: A001 (t
     must = ~neglected & ~law
     g_tail = 0.0 if rc >= span else float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
     groups, chosen = [], None
-    for radius in (None, *_CLUSTER_RADII):
-        edges = must if radius is None else must | (~neglected & (r < radius * a_pair))
+    for radius in (None, *_CLUSTER_RADII, math.inf):
+        if radius is None:
+            edges = must
+        elif math.isfinite(radius):
+            edges = must | (~neglected & (r < radius * a_pair))
+        else:  # all enumerated pairs: the neglected ones' triples too
+            edges = np.ones(len(r), bool)
         trial = _components(n, zip(i_idx[edges], j_idx[edges], strict=True))
         if any(len(g) > _MAX_CLUSTER for g in trial):
             break
@@ -639,6 +656,9 @@ def compile(scene: Scene, *, tol=None, relative=None) -> Model:  # noqa: A001 (t
         spent["clusters"] = float(sum(c["error"] for c in clusters))
     bound = float(sum(spent.values()))
     t2 = time.perf_counter()
+    if relative and bound > tol * abs(E) * (1 + 1e-9) and (_scale is None or _scale > abs(E) * 1.0001) and E != 0:
+        # the first estimate of the energy's scale was too large: plan again with the energy found
+        return compile(scene, tol=tol, relative=True, _scale=abs(E) * 0.999)
     if bound > tol_abs * (1 + 1e-9):
         raise SceneError(
             f"tol: {tol:g}{' (relative)' if relative else ' J'} is not reachable: the error bound achieved is "

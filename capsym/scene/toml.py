@@ -233,23 +233,26 @@ def _particle(loc, table, prefix):
         if isinstance(err, SceneError):
             raise
         _fail(loc, f"{prefix}shape", str(err))
-    height = 0.0
-    if "offset" in table:
-        height = height + _get(loc, table, "offset", prefix, "number")
+    parts = []
+    offset = _get(loc, table, "offset", prefix, "number", 0.0)
+    if offset:
+        parts.append(offset)
     if "h" in table:
-        height = quadrupole(_get(loc, table, "h", prefix, "number"), _get(loc, table, "alpha", prefix, "number", 0.0))
-        height = height + _get(loc, table, "offset", prefix, "number", 0.0)
+        parts.append(quadrupole(_get(loc, table, "h", prefix, "number"), _get(loc, table, "alpha", prefix, "number", 0.0)))
     elif "alpha" in table:
         _fail(loc, f"{prefix}alpha", "given without h (the quadrupole's amplitude)")
     if "H" in table:
         if kind != "ellipse":
             _fail(loc, f"{prefix}H", "the elliptic quadrupole H needs an ellipse")
-        height = height + elliptic_quadrupole(_get(loc, table, "H", prefix, "number"))
+        parts.append(elliptic_quadrupole(_get(loc, table, "H", prefix, "number")))
     for i, mode in enumerate(_get(loc, table, "undulations", prefix, "list", [])):
         key = f"{prefix}undulations[{i}]"
         if not (isinstance(mode, list) and len(mode) == 3 and isinstance(mode[0], int) and mode[0] >= 0):
             _fail(loc, key, f"expected [n, amplitude, phase] with n a whole number >= 0; got {mode!r}")
-        height = height + undulation(mode[0], float(mode[1]), float(mode[2]))
+        if not all(isinstance(x, int | float) and not isinstance(x, bool) for x in mode[1:]):
+            _fail(loc, key, f"expected [n, amplitude, phase] with numbers; got {mode!r}")
+        parts.append(undulation(mode[0], float(mode[1]), float(mode[2])))
+    height = parts[0] if len(parts) == 1 else sum(parts[1:], parts[0]) if parts else 0.0
     free = table.get("free", True)
     if free not in (True, False, "heave"):
         _fail(loc, f"{prefix}free", f'expected true, false or "heave"; got {free!r}')

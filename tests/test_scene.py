@@ -1,0 +1,202 @@
+"""Scenes: the file format, its checks, and the compiled model against the meniscus solver."""
+
+import math
+
+import numpy as np
+import pytest
+
+from capsym import pair
+from capsym.meniscus import Circle, Ellipse, Particle, Saddle, elliptic_quadrupole, quadrupole, solve
+from capsym.meniscus import Micropost as PostHost
+from capsym.scene import Curved, Micropost, Scene, SceneError, compile
+
+ELL = 1e-5  # m: the particles' radius; the references are solved in units of it
+GAMMA = 0.072
+
+
+def _scene(centres, hs, alphas, radius=1.0, **kw):
+    ps = [Particle(Circle(np.asarray(c) * ELL, radius * ELL), quadrupole(h * ELL, al)) for c, h, al in zip(centres, hs, alphas, strict=True)]
+    return Scene(ps, gamma=GAMMA, **kw)
+
+
+def _reference(centres, hs, alphas, radius=1.0, **kw):
+    ps = [Particle(Circle(c, radius), quadrupole(h, al)) for c, h, al in zip(centres, hs, alphas, strict=True)]
+    return solve(ps, tol=1e-12, **kw)
+
+
+# ------------------------------------------------------------------ the file
+
+
+def _write(tmp_path, text):
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    return path
+
+
+GOOD = """
+gamma = 0.05
+tol = 1e-6
+[interface]
+kind = "micropost"
+Rm = 1e-4
+psi = 0.2
+Rring = 1e-2
+[[particles]]
+shape = "circle"
+centre = [3e-4, 0.0]
+radius = 1e-5
+h = 2.5e-8
+alpha = 0.1
+[[particles]]
+shape = "ellipse"
+centre = [0.0, 4e-4]
+a = 2e-5
+b = 1e-5
+angle = 0.3
+H = 1e-8
+free = "heave"
+"""
+
+
+def test_toml_round_trip(tmp_path):
+    scene = Scene.from_toml(_write(tmp_path, GOOD))
+    assert isinstance(scene.interface, Micropost) and scene.gamma == 0.05
+    text = scene.to_toml(tmp_path / "out.toml")
+    again = Scene.from_toml(tmp_path / "out.toml")
+    assert again.to_toml() == text
+    assert isinstance(again.particles[1].shape, Ellipse) and again.particles[1].free == "heave"
+    assert again.particles[0].height.amplitude == 2.5e-8
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (("radius = 1e-5", "radius = -1e-5"), r"particles\[0\]\.radius \(line 12\): expected a radius > 0"),
+        (("radius = 1e-5", "radius = 1e-5\ncolour = 3"), r"particles\[0\]\.colour \(line 13\): unknown key"),
+        (("psi = 0.2", 'psi = "0.2"'), r"interface\.psi \(line 7\): expected a number"),
+        (("Rm = 1e-4\n", ""), r"interface\.Rm: missing"),
+        (("centre = [0.0, 4e-4]", "centre = [3.1e-4, 0.0]"), r"particles\[0\] and particles\[1\].*overlap"),
+        (("centre = [3e-4, 0.0]", "centre = [1.05e-4, 0.0]"), r"particles\[0\].*overlaps the post"),
+        (('free = "heave"', "free = 2"), r"particles\[1\]\.free \(line 22\)"),
+        (("gamma = 0.05", "gamma = 0.05 0.1"), r"not valid TOML: .*line 2"),
+    ],
+)
+def test_toml_errors_name_the_key(tmp_path, change, message):
+    path = _write(tmp_path, GOOD.replace(*change, 1))
+    with pytest.raises(SceneError, match=message) as err:
+        Scene.from_toml(path)
+    assert "\n" not in str(err.value)  # one line
+
+
+def test_no_text_is_evaluated(tmp_path):
+    path = _write(tmp_path, GOOD.replace("h = 2.5e-8", 'h = "__import__(\'os\').getcwd()"'))
+    with pytest.raises(SceneError, match=r"particles\[0\]\.h .*expected a number"):
+        Scene.from_toml(path)
+
+
+def test_scene_checks_arguments():
+    with pytest.raises(SceneError, match="particles: expected a non-empty list"):
+        Scene([])
+    with pytest.raises(SceneError, match="interface.psi"):
+        Micropost(Rm=1e-4, psi=2.0)
+    with pytest.raises(SceneError, match="overlap"):
+        _scene([(0, 0), (1.5, 0)], [0.01, 0.01], [0, 0])
+
+
+# ------------------------------------------------------------------ the model
+
+
+@pytest.mark.parametrize("tol", [1e-2, 1e-5, 1e-9])
+@pytest.mark.parametrize("r", [2.2, 3.0, 6.0, 30.0])
+def test_pair_within_bound(r, tol):
+    scene = _scene([(0, 0), (r * math.cos(0.4), r * math.sin(0.4))], [0.01, 0.007], [0.3, -0.2])
+    m = compile(scene, tol=tol, relative=True)
+    exact = pair.energy(r, a=1.0, h1=0.01, h2=0.007, alpha1=0.3 - 0.4, alpha2=-0.2 - 0.4, tol=1e-13) * GAMMA * ELL**2
+    assert abs(m.energy() - exact) <= m.error_bound <= tol * abs(exact) * (1 + 1e-6)
+
+
+def test_forces_and_torques_against_the_solver():
+    centres, hs, als = [(0, 0), (3, 1), (-1, 3.5)], [0.01, 0.007, -0.008], [0.3, -0.4, 1.0]
+    m = compile(_scene(centres, hs, als), tol=1e-9, relative=True)
+    sol = _reference(centres, hs, als)
+    assert abs(m.energy() - sol.energy * GAMMA * ELL**2) <= m.error_bound
+    scale = np.abs(sol.forces).max()
+    assert np.allclose(m.forces() / (GAMMA * ELL), sol.forces, atol=1e-7 * scale)
+    assert np.allclose(m.torques() / (GAMMA * ELL**2), sol.torques, atol=1e-7 * np.abs(sol.torques).max())
+
+
+def test_saddle_superposition_is_exact():
+    """In a uniform saddle each particle's neighbours see Q - Q_host: the model equals the solver."""
+    centres, hs, als = [(0.3, -0.2), (3.3, 0.8)], [0.01, 0.007], [0.3, -0.4]
+    scene = _scene(centres, hs, als, interface=Curved(dc0=0.02 / ELL, axis=0.5))
+    m = compile(scene, tol=1e-10, relative=True)
+    sol = _reference(centres, hs, als, host=Saddle(0.02, 0.5))
+    assert abs(m.energy() / (GAMMA * ELL**2) - sol.energy) <= 1e-10 * abs(sol.energy)
+    assert np.allclose(m.forces() / (GAMMA * ELL), sol.forces, atol=1e-8 * np.abs(sol.forces).max())
+    assert np.allclose(m.torques() / (GAMMA * ELL**2), sol.torques, rtol=1e-8)
+
+
+@pytest.mark.parametrize("L", [2.0, 3.0, 5.0, 10.0])
+def test_particle_near_post_within_bound(L):
+    """Host terms, higher log modes and the post's reflection bound, against the solver with the post."""
+    scene = _scene([(5 * L, 0.0)], [0.02], [0.3], radius=1.0, interface=Micropost(Rm=5 * ELL, psi=0.2, Rring=250 * ELL))
+    m = compile(scene, tol=1e-3, relative=True)
+    sol = solve([Particle(Circle((5 * L, 0.0), 1.0), quadrupole(0.02, 0.3))], host=PostHost(5.0, 0.2), container=Circle((0, 0), 250.0), tol=1e-12)
+    err = abs(m.energy() / (GAMMA * ELL**2) - sol.energy)
+    assert err <= m.error_bound / (GAMMA * ELL**2)
+
+
+def test_ring_on_post_within_bound():
+    k = np.arange(5)
+    centres = [(3.0 * 5 * math.cos(t), 3.0 * 5 * math.sin(t)) for t in 2 * np.pi * k / 5]
+    hs, als = [0.02] * 5, list(2 * np.pi * k / 5)
+    iface = Micropost(Rm=5 * ELL, psi=0.2, Rring=250 * ELL)
+    sol = _reference(centres, hs, als, host=PostHost(5.0, 0.2), container=Circle((0, 0), 250.0))
+    for tol in (1e-2, 1e-5):
+        m = compile(_scene(centres, hs, als, interface=iface), tol=tol, relative=True)
+        assert abs(m.energy() / (GAMMA * ELL**2) - sol.energy) <= m.error_bound / (GAMMA * ELL**2) <= tol * abs(sol.energy) * 1.01
+
+
+def test_random_close_scenes_within_bound():
+    """3 to 6 particles a few radii apart: the compiled error never exceeds error_bound."""
+    rng = np.random.default_rng(7)
+    methods = set()
+    for _ in range(8):
+        n = int(rng.integers(3, 7))
+        centres = []
+        while len(centres) < n:
+            c = rng.uniform(-2.5 * n, 2.5 * n, 2)
+            if all(np.hypot(*(c - d)) > 2.4 for d in centres):
+                centres.append(c)
+        hs, als = rng.uniform(-0.01, 0.01, n), rng.uniform(0, np.pi, n)
+        sol = _reference(centres, hs, als)
+        for tol in (1e-2, 1e-4, 1e-7):
+            m = compile(_scene(centres, hs, als), tol=tol, relative=True)
+            err = abs(m.energy() / (GAMMA * ELL**2) - sol.energy)
+            assert err <= m.error_bound / (GAMMA * ELL**2), (n, tol, m.pairs)
+            methods |= {k for k, v in m.pairs.items() if isinstance(v, int) and v and k not in ("enumerated",)}
+    assert "cluster" in methods and any(k.startswith("series") for k in methods)  # exact: test_pair_within_bound
+
+
+def test_non_circular_particles_are_solved_in_clusters():
+    ps = [
+        Particle(Ellipse((0, 0), 2 * ELL, ELL, angle=0.3), elliptic_quadrupole(0.01 * ELL)),
+        Particle(Circle((4 * ELL, 0.5 * ELL), ELL), quadrupole(0.01 * ELL)),
+    ]
+    m = compile(Scene(ps, gamma=GAMMA), tol=1e-6, relative=True)
+    sol = solve([Particle(Ellipse((0, 0), 2, 1, angle=0.3), elliptic_quadrupole(0.01)), Particle(Circle((4, 0.5), 1.0), quadrupole(0.01))], tol=1e-12)
+    assert m.clusters and abs(m.energy() / (GAMMA * ELL**2) - sol.energy) <= m.error_bound / (GAMMA * ELL**2)
+
+
+def test_unreachable_tolerance_says_what_is_achievable():
+    scene = _scene([(0, 0), (3, 0)], [0.01, 0.01], [0, 0])
+    with pytest.raises(SceneError, match="not reachable: the error bound achieved is"):
+        compile(scene, tol=1e-40, relative=False)
+
+
+def test_explain_lists_every_choice():
+    m = compile(_scene([(0, 0), (3, 0), (40, 0)], [0.01, 0.01, 0.01], [0, 0, 0]), tol=1e-6, relative=True)
+    text, data = m.explain(), m.explain(as_dict=True)
+    assert "budget" in text and "pairs" in text
+    assert sum(v["spent (J)"] for v in data["budget"].values()) == pytest.approx(data["error bound (J)"])
+    assert data["error bound (J)"] <= data["tolerance (J)"]
