@@ -74,6 +74,8 @@ _SHARES = {"host": 0.2, "post": 0.2, "neglected": 0.2, "pairs": 0.2, "three-body
 #: candidate cluster thresholds, in sizes (centre distance)
 _CLUSTER_RADII = (2.2, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 11.0, 16.0)
 _MAX_CLUSTER = 40
+#: scenes up to this many particles enumerate every pair
+_ALL_PAIRS = 64
 
 
 def _quadrupole(p: Particle):
@@ -192,6 +194,13 @@ def _prepare(scene: Scene, ell: float, lc_log: bool) -> _Prep:
     amp = np.array([_data_size(p) for p in ps]) / ell
     inner = np.array([p.shape.area / (math.pi * p.shape.size) for p in ps]) / ell
     qh = _host_quadrupole(z, a, scene.interface, ell, lc_log)
+    iface = scene.interface
+    if iface is None or isinstance(iface, Curved):
+        return _Prep(z, a, Q, ok, amp, inner, qh, np.zeros((len(z), 2), complex))
+    if lc_log:  # the log host -s ln|w|: Q_host = s a^2 / (2 w^2), holomorphic in w
+        w = z - complex(*iface.centre) / ell
+        dq = -iface.Rm * math.tan(iface.psi) / ell * a**2 / w**3
+        return _Prep(z, a, Q, ok, amp, inner, qh, np.column_stack([dq, 1j * dq]))
     step = 1e-6
     dqh = np.column_stack(
         [
@@ -522,11 +531,14 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # 
                 d = prep.z[j] - prep.z[i]
                 a_ij = np.maximum(prep.a[i], prep.a[j])
                 qi, qj = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
-                lead = _pair_values("series", 26, np.abs(d), a_ij, qi, qj, np.angle(d))[0]
+                R, P, _, _ = _far_RP(np.abs(d), a_ij, bipolar.SERIES_ORDER)
+                lead = (np.abs(qi) ** 2 + np.abs(qj) ** 2) * R + (qi * qj * np.exp(4j * np.angle(d))).real * P
                 scale = max(scale, abs(float(np.sum(lead))))
             if scale > 0:
                 break
-        if scale == 0:
+        if scale == 0 and n == 1 and iface is None:
+            scale = 0.0  # one particle on a planar interface: the energy is zero, exactly
+        elif scale == 0:
             raise SceneError("tol: a relative tolerance needs a non-zero energy; this scene's is zero to leading order (give an absolute tol)")
         tol_abs = tol * scale
     else:
@@ -544,6 +556,8 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # 
     # neighbour radius: the tail of unenumerated pairs within half the neglect share
     span = float(np.ptp(prep.z.real) + np.ptp(prep.z.imag)) + 2 * prep.a.max() + 1
     rc = max(_NEGLECT_MIN * prep.a.max(), 2.5 * prep.a.max())
+    if n <= _ALL_PAIRS:
+        rc = span  # few particles: every pair is enumerated, nothing is left to the packing bound
     while rc < span and _tail(prep, rc) > share["neglected"] / 2:
         rc *= 1.5
     tail = 0.0 if rc >= span else _tail(prep, rc)

@@ -188,6 +188,20 @@ class Scene:
         size = np.array([p.shape.size for p in self.particles])
         return np.column_stack([32 / 3 * self.viscosity * size, 32 / 3 * self.viscosity * size**3])
 
+    def moved(self, positions, angles) -> Scene:
+        """The scene with particle k's centre at ``positions[k]`` (m) and turned by ``angles[k]``
+        (rad) from its given orientation, its data turning with it.  No overlap check: the
+        dynamics stop at contact by an event, and trial stages may pass closer."""
+        particles = []
+        for p, (x, y), angle in zip(self.particles, positions, angles, strict=True):
+            c = p.shape.centre
+            particles.append(p.moved((x - c[0], y - c[1]), float(angle), c))
+        new = object.__new__(Scene)
+        for f in self.__dataclass_fields__:
+            object.__setattr__(new, f, getattr(self, f))
+        object.__setattr__(new, "particles", particles)
+        return new
+
     @classmethod
     def from_toml(cls, path) -> Scene:
         """Read a scene file (see ``capsym.scene.toml`` for the schema)."""
