@@ -320,8 +320,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--y0", type=float, default=0.0, help="y of the post's centre")
     p.add_argument("--boot", type=int, default=100, help="bootstrap replicates for the uncertainty")
     p.set_defaults(run=_fit)
+    _scene_commands(sub)
     args = parser.parse_args(argv)
     return args.run(args)
+
+
+def _scene_commands(sub) -> None:
+    from capsym.scene.cli import add_commands
+
+    add_commands(sub)
 
 
 if __name__ == "__main__":

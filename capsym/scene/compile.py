@@ -70,7 +70,7 @@ _ORDERS = (4, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26)
 #: is computed for a / r <= 1/4
 _NEGLECT_MIN = 4.0
 _THREE_BODY = 72 * math.pi
-_SHARES = {"host": 0.2, "post": 0.2, "neglected": 0.2, "pairs": 0.2, "three-body": 0.2}
+_SHARES = {"host": 0.2, "post": 0.2, "neglected": 0.2, "pairs": 0.2, "three-body": 0.2, "clusters": 0.1}
 #: candidate cluster thresholds, in sizes (centre distance)
 _CLUSTER_RADII = (2.2, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 11.0, 16.0)
 _MAX_CLUSTER = 40
@@ -530,7 +530,9 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # 
                 i, j = near.T
                 d = prep.z[j] - prep.z[i]
                 a_ij = np.maximum(prep.a[i], prep.a[j])
-                qi, qj = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
+                # particles outside the pair law count as quadrupoles of their largest height
+                qq = np.where(prep.ok, prep.Q - prep.Qhost, prep.amp)
+                qi, qj = qq[i], qq[j]
                 R, P, _, _ = _far_RP(np.abs(d), a_ij, bipolar.SERIES_ORDER)
                 lead = (np.abs(qi) ** 2 + np.abs(qj) ** 2) * R + (qi * qj * np.exp(4j * np.angle(d))).real * P
                 scale = max(scale, abs(float(np.sum(lead))))
@@ -550,7 +552,8 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # 
     spent = dict.fromkeys(parts, 0.0)
 
     E_host, F_host, T_host, host_err, host_info = _host_terms(prep, scene, ell, share.get("host", math.inf))
-    spent["host"] = host_err if "host" in spent else 0.0
+    if "host" in spent:
+        spent["host"] = host_err
     post_b = _post_bounds(prep, iface, ell) if isinstance(iface, Micropost) else np.zeros(n)
 
     # neighbour radius: the tail of unenumerated pairs within half the neglect share
@@ -659,15 +662,14 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # 
     # cluster solves: replace their members' host terms and intra-cluster pairs
     clusters = []
     for g in groups:
-        sol, extra = _cluster_solve(scene, g, ell, tol_abs * 0.05 / max(len(groups), 1))
+        sol, extra = _cluster_solve(scene, g, ell, share["clusters"] / max(len(groups), 1))
         g = np.asarray(g)
         E += sol.energy + extra - float(np.sum(E_host[g]))
         F[g] += sol.forces[:, 0] + 1j * sol.forces[:, 1] - F_host[g]
         T[g] += sol.torques - T_host[g]
         clusters.append({"members": [int(k) for k in g], "energy": float(sol.energy), "error": float(sol.error), "nodes": int(np.sum(sol.nodes))})
         pair_err += float(sol.error)
-    if clusters:
-        spent["clusters"] = float(sum(c["error"] for c in clusters))
+    spent["clusters"] = float(sum(c["error"] for c in clusters))
     bound = float(sum(spent.values()))
     t2 = time.perf_counter()
     if relative and bound > tol * abs(E) * (1 + 1e-9) and (_scale is None or _scale > abs(E) * 1.0001) and E != 0:

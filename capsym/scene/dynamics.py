@@ -212,7 +212,7 @@ def run(
         y = np.concatenate([start.ravel(), np.zeros(n)])
         ts, ys, stop, t_stop = [0.0], [y], "end", float(t_end)
         atol = np.concatenate([np.full(2 * n, rt * ell), np.full(n, rt)])
-        dt = float(t_end) / (n_out - 1)
+        cap = math.inf
         for t0, t1 in zip(times[:-1], times[1:], strict=True):
             t = t0
             try:
@@ -220,12 +220,13 @@ def run(
                     # sub-steps short enough that no trial stage closes more than half the gap
                     gap = _gaps(scene, state(y)[0], sizes)[0] - gap0
                     speed = float(np.max(np.abs(rate(t, y)[: 2 * n]))) + 1e-300
-                    dt = min(t1 - t, max(0.5 * gap / (2 * speed), 1e-12 * float(t_end)), 4 * dt)
+                    dt = min(t1 - t, max(0.25 * gap / speed, 1e-12 * float(t_end)), cap)
                     try:
                         sol = solve_ivp(rate, (t, t + dt), y, method=method, rtol=rt, atol=atol, events=contact)
                     except _Overlap:
-                        dt /= 4
+                        cap = dt / 4  # a trial stage overlapped: the particles accelerate, take shorter sub-steps
                         continue
+                    cap = 2 * dt
                     if sol.status == -1:
                         raise SceneError(f"the integration failed at t = {t:.3g} s: {sol.message}")
                     if sol.status == 1:
