@@ -471,6 +471,7 @@ TABLES = {
     "electrostatics": electrostatics_table,
     "migration": migration_table,
     "meniscus": lambda points: __import__("capsym.meniscus.benchmark", fromlist=["x"]).meniscus_table(points),
+    "scene": lambda points: __import__("capsym.scene.benchmark", fromlist=["x"]).scene_table(),
 }
 
 

@@ -1,0 +1,93 @@
+"""``capsym bench scene``: compiled scenes against the naive model (every pair exact, every host term kept)."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from capsym.meniscus import Circle, Particle, quadrupole, solve
+from capsym.meniscus import Micropost as PostHost
+from capsym.scene.compile import _host_terms, _pair_values, _prepare, compile
+from capsym.scene.model import Micropost, Scene
+
+A, RM, PSI, H = 5e-6, 1e-4, 0.28, 25e-9
+
+
+def crowd(n: int, spacing: float = 40.0, seed: int = 0) -> Scene:
+    """``n`` disks (a = 5 um, h = 25 nm, near the local axis) from 2 post radii out, a mean
+    spacing of ``spacing`` radii apart, around a 100 um post on a ring of 1 cm."""
+    rng = np.random.default_rng(seed)
+    outer = math.sqrt(n * (spacing * A) ** 2 / math.pi + (2 * RM) ** 2)
+    cs, ps = [], []
+    while len(ps) < n:
+        L, phi = math.sqrt(rng.uniform((2 * RM) ** 2, outer**2)), rng.uniform(0, 2 * math.pi)
+        c = np.array([L * math.cos(phi), L * math.sin(phi)])
+        if all(np.hypot(*(c - d)) > 4 * A for d in cs[-200:]) and (not cs or np.min(np.hypot(*(np.array(cs) - c).T)) > 4 * A):
+            cs.append(c)
+            ps.append(Particle(Circle(tuple(c), A), quadrupole(H, phi + rng.normal(0, 0.3))))
+    return Scene(ps, interface=Micropost(Rm=RM, psi=PSI, Rring=1e-2), gamma=0.05, viscosity=3e-3)
+
+
+def naive(scene: Scene):
+    """Energy (J) and forces: every host term, every pair by the exact pair solution."""
+    ell = min(p.shape.size for p in scene.particles)
+    prep = _prepare(scene, ell, True)
+    E_host, F, _, _, _ = _host_terms(prep, scene, ell, math.inf)
+    i, j = np.triu_indices(len(prep.z), 1)
+    d = prep.z[j] - prep.z[i]
+    q1, q2 = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
+    e, dr, dth, *_ = _pair_values("exact", 0, np.abs(d), prep.a[i], q1, q2, np.angle(d))
+    u = np.exp(1j * np.angle(d))
+    g = dr * u + dth * 1j * u / np.abs(d)
+    F = F.copy()
+    np.add.at(F, j, -g)
+    np.add.at(F, i, g)
+    unit = scene.gamma * ell**2
+    return (float(np.sum(E_host)) + float(np.sum(e))) * unit, np.column_stack([F.real, F.imag]) * unit / ell
+
+
+def reference(scene: Scene) -> float:
+    ell = A
+    ps = [Particle(Circle((p.shape.centre[0] / ell, p.shape.centre[1] / ell), 1.0), quadrupole(p.height.amplitude / ell, p.height.phase)) for p in scene.particles]
+    sol = solve(ps, host=PostHost(RM / ell, PSI), container=Circle((0, 0), 1e-2 / ell), tol=1e-12)
+    return sol.energy * scene.gamma * ell**2
+
+
+def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
+    from capsym.bench import _table
+
+    rows = []
+    for n in sizes:
+        scene = crowd(n)
+        t = time.perf_counter()
+        e_naive, f_naive = naive(scene)
+        t_naive = time.perf_counter() - t
+        ref = reference(scene) if n <= 10 else None
+        for tol in tols:
+            t = time.perf_counter()
+            try:
+                m = compile(scene, tol=tol, relative=True)
+                e, f = m.energy(), m.forces()
+            except ValueError as err:
+                rows.append([str(n), f"{tol:g}", "-", f"{t_naive:.3g}", "-", "-", "-", "-", str(err)[:60]])
+                continue
+            t_c = time.perf_counter() - t
+            err_c = "-" if ref is None else f"{abs(e - ref) / abs(ref):.1e}"
+            err_n = "-" if ref is None else f"{abs(e_naive - ref) / abs(ref):.1e}"
+            rows.append(
+                [
+                    str(n),
+                    f"{tol:g}",
+                    f"{t_c:.3g}",
+                    f"{t_naive:.3g}",
+                    f"{t_naive / t_c:.1f}",
+                    err_c,
+                    err_n,
+                    f"{m.error_bound / abs(e):.1e}",
+                    f"{abs(e - e_naive) / abs(e):.1e}",
+                ]
+            )
+    head = ["N", "tol (rel.)", "compiled s", "naive s", "speed-up", "compiled err vs solve", "naive err vs solve", "bound (rel.)", "|compiled - naive| (rel.)"]
+    return _table(head, rows)
