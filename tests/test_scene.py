@@ -15,12 +15,17 @@ GAMMA = 0.072
 
 
 def _scene(centres, hs, alphas, radius=1.0, **kw):
-    ps = [Particle(Circle(np.asarray(c) * ELL, radius * ELL), quadrupole(h * ELL, al)) for c, h, al in zip(centres, hs, alphas, strict=True)]
+    ps = [
+        Particle(Circle(np.asarray(c) * ELL, radius * ELL), quadrupole(h * ELL, al))
+        for c, h, al in zip(centres, hs, alphas, strict=True)
+    ]
     return Scene(ps, gamma=GAMMA, **kw)
 
 
 def _reference(centres, hs, alphas, radius=1.0, **kw):
-    ps = [Particle(Circle(c, radius), quadrupole(h, al)) for c, h, al in zip(centres, hs, alphas, strict=True)]
+    ps = [
+        Particle(Circle(c, radius), quadrupole(h, al)) for c, h, al in zip(centres, hs, alphas, strict=True)
+    ]
     return solve(ps, tol=1e-12, **kw)
 
 
@@ -89,7 +94,7 @@ def test_toml_errors_name_the_key(tmp_path, change, message):
 
 
 def test_no_text_is_evaluated(tmp_path):
-    path = _write(tmp_path, GOOD.replace("h = 2.5e-8", 'h = "__import__(\'os\').getcwd()"'))
+    path = _write(tmp_path, GOOD.replace("h = 2.5e-8", "h = \"__import__('os').getcwd()\""))
     with pytest.raises(SceneError, match=r"particles\[0\]\.h .*expected a number"):
         Scene.from_toml(path)
 
@@ -97,7 +102,7 @@ def test_no_text_is_evaluated(tmp_path):
 def test_scene_checks_arguments():
     with pytest.raises(SceneError, match="particles: expected a non-empty list"):
         Scene([])
-    with pytest.raises(SceneError, match="interface.psi"):
+    with pytest.raises(SceneError, match=r"interface\.psi"):
         Micropost(Rm=1e-4, psi=2.0)
     with pytest.raises(SceneError, match="overlap"):
         _scene([(0, 0), (1.5, 0)], [0.01, 0.01], [0, 0])
@@ -111,7 +116,11 @@ def test_scene_checks_arguments():
 def test_pair_within_bound(r, tol):
     scene = _scene([(0, 0), (r * math.cos(0.4), r * math.sin(0.4))], [0.01, 0.007], [0.3, -0.2])
     m = compile(scene, tol=tol, relative=True)
-    exact = pair.energy(r, a=1.0, h1=0.01, h2=0.007, alpha1=0.3 - 0.4, alpha2=-0.2 - 0.4, tol=1e-13) * GAMMA * ELL**2
+    exact = (
+        pair.energy(r, a=1.0, h1=0.01, h2=0.007, alpha1=0.3 - 0.4, alpha2=-0.2 - 0.4, tol=1e-13)
+        * GAMMA
+        * ELL**2
+    )
     assert abs(m.energy() - exact) <= m.error_bound <= tol * abs(exact) * (1 + 1e-6)
 
 
@@ -139,9 +148,16 @@ def test_saddle_superposition_is_exact():
 @pytest.mark.parametrize("L", [2.0, 3.0, 5.0, 10.0])
 def test_particle_near_post_within_bound(L):
     """Host terms, higher log modes and the post's reflection bound, against the solver with the post."""
-    scene = _scene([(5 * L, 0.0)], [0.02], [0.3], radius=1.0, interface=Micropost(Rm=5 * ELL, psi=0.2, Rring=250 * ELL))
+    scene = _scene(
+        [(5 * L, 0.0)], [0.02], [0.3], radius=1.0, interface=Micropost(Rm=5 * ELL, psi=0.2, Rring=250 * ELL)
+    )
     m = compile(scene, tol=1e-3, relative=True)
-    sol = solve([Particle(Circle((5 * L, 0.0), 1.0), quadrupole(0.02, 0.3))], host=PostHost(5.0, 0.2), container=Circle((0, 0), 250.0), tol=1e-12)
+    sol = solve(
+        [Particle(Circle((5 * L, 0.0), 1.0), quadrupole(0.02, 0.3))],
+        host=PostHost(5.0, 0.2),
+        container=Circle((0, 0), 250.0),
+        tol=1e-12,
+    )
     err = abs(m.energy() / (GAMMA * ELL**2) - sol.energy)
     assert err <= m.error_bound / (GAMMA * ELL**2)
 
@@ -154,7 +170,11 @@ def test_ring_on_post_within_bound():
     sol = _reference(centres, hs, als, host=PostHost(5.0, 0.2), container=Circle((0, 0), 250.0))
     for tol in (1e-2, 1e-5):
         m = compile(_scene(centres, hs, als, interface=iface), tol=tol, relative=True)
-        assert abs(m.energy() / (GAMMA * ELL**2) - sol.energy) <= m.error_bound / (GAMMA * ELL**2) <= tol * abs(sol.energy) * 1.01
+        assert (
+            abs(m.energy() / (GAMMA * ELL**2) - sol.energy)
+            <= m.error_bound / (GAMMA * ELL**2)
+            <= tol * abs(sol.energy) * 1.01
+        )
 
 
 def test_random_close_scenes_within_bound():
@@ -174,8 +194,12 @@ def test_random_close_scenes_within_bound():
             m = compile(_scene(centres, hs, als), tol=tol, relative=True)
             err = abs(m.energy() / (GAMMA * ELL**2) - sol.energy)
             assert err <= m.error_bound / (GAMMA * ELL**2), (n, tol, m.pairs)
-            methods |= {k for k, v in m.pairs.items() if isinstance(v, int) and v and k not in ("enumerated",)}
-    assert "cluster" in methods and any(k.startswith("series") for k in methods)  # exact: test_pair_within_bound
+            methods |= {
+                k for k, v in m.pairs.items() if isinstance(v, int) and v and k not in ("enumerated",)
+            }
+    assert "cluster" in methods and any(
+        k.startswith("series") for k in methods
+    )  # exact: test_pair_within_bound
 
 
 def test_non_circular_particles_are_solved_in_clusters():
@@ -184,7 +208,13 @@ def test_non_circular_particles_are_solved_in_clusters():
         Particle(Circle((4 * ELL, 0.5 * ELL), ELL), quadrupole(0.01 * ELL)),
     ]
     m = compile(Scene(ps, gamma=GAMMA), tol=1e-6, relative=True)
-    sol = solve([Particle(Ellipse((0, 0), 2, 1, angle=0.3), elliptic_quadrupole(0.01)), Particle(Circle((4, 0.5), 1.0), quadrupole(0.01))], tol=1e-12)
+    sol = solve(
+        [
+            Particle(Ellipse((0, 0), 2, 1, angle=0.3), elliptic_quadrupole(0.01)),
+            Particle(Circle((4, 0.5), 1.0), quadrupole(0.01)),
+        ],
+        tol=1e-12,
+    )
     assert m.clusters and abs(m.energy() / (GAMMA * ELL**2) - sol.energy) <= m.error_bound / (GAMMA * ELL**2)
 
 

@@ -27,7 +27,20 @@ def test_every_example_compiles_within_its_tolerance(path, capsys):
 def test_run_writes_the_trajectory_and_plot(tmp_path, capsys):
     path = next(p for p in EXAMPLES if p.stem == "pair_of_disks")
     out, plot = tmp_path / "traj.csv", tmp_path / "traj.png"
-    args = ["scene", "run", str(path), "--time", "50", "--points", "5", "--out", str(out), "--plot", str(plot), "--quiet"]
+    args = [
+        "scene",
+        "run",
+        str(path),
+        "--time",
+        "50",
+        "--points",
+        "5",
+        "--out",
+        str(out),
+        "--plot",
+        str(plot),
+        "--quiet",
+    ]
     assert main(args) == 0
     assert "stopped:" in capsys.readouterr().out
     rows = out.read_text().splitlines()
@@ -49,7 +62,17 @@ def test_sweep_on_dask_equals_serial(tmp_path):
     path = next(p for p in EXAMPLES if p.stem == "pair_of_disks")
     sets = [parse_set("particles[1].centre[0]=3e-5:8e-5:4"), parse_set("particles[0].alpha=0:0.6:2")]
     serial = sweep(path, sets, serial=True)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp://", host="127.0.0.1", dashboard_address=None) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=False,
+            protocol="tcp://",
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         assert len(client.scheduler_info()["workers"]) == 2
         assert client.scheduler.address.startswith("tcp://127.0.0.1:")  # loopback only
         parallel = sweep(path, sets, client=client)
@@ -67,7 +90,9 @@ def test_sweep_on_dask_equals_serial(tmp_path):
 def test_sweep_command_serial(tmp_path, capsys):
     path = next(p for p in EXAMPLES if p.stem == "pair_of_disks")
     out = tmp_path / "sweep.csv"
-    assert main(["scene", "sweep", str(path), "--set", "gamma=0.05:0.07:3", "--serial", "--out", str(out)]) == 0
+    assert (
+        main(["scene", "sweep", str(path), "--set", "gamma=0.05:0.07:3", "--serial", "--out", str(out)]) == 0
+    )
     rows = out.read_text().splitlines()
     assert rows[0].startswith("gamma,energy_J") and len(rows) == 4
     assert main(["scene", "sweep", str(path), "--set", "nothing=1:2:2", "--serial"]) == 2

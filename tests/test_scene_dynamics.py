@@ -40,7 +40,9 @@ def test_pair_approach_law():
     tc = migration.pair_contact_time(r0, **kw)
     t10 = tc - (10 * a) ** 6 / (r0**6 / tc)
     ps = [Particle(Circle((0, 0), a), quadrupole(h)), Particle(Circle((r0, 0), a), quadrupole(h))]
-    path = run(Scene(ps, gamma=gamma, drag=[(mu * a * Cd, 1e-9)] * 2), float(t10), n_out=6, rtol=1e-9, progress=False)
+    path = run(
+        Scene(ps, gamma=gamma, drag=[(mu * a * Cd, 1e-9)] * 2), float(t10), n_out=6, rtol=1e-9, progress=False
+    )
     r = path.positions[:, 1, 0] - path.positions[:, 0, 0]
     law = migration.pair_separation(path.t, tc=tc, **kw)
     assert r[-1] == pytest.approx(10 * a, rel=2e-3)

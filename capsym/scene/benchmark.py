@@ -24,7 +24,9 @@ def crowd(n: int, spacing: float = 40.0, seed: int = 0) -> Scene:
     while len(ps) < n:
         L, phi = math.sqrt(rng.uniform((2 * RM) ** 2, outer**2)), rng.uniform(0, 2 * math.pi)
         c = np.array([L * math.cos(phi), L * math.sin(phi)])
-        if all(np.hypot(*(c - d)) > 4 * A for d in cs[-200:]) and (not cs or np.min(np.hypot(*(np.array(cs) - c).T)) > 4 * A):
+        if all(np.hypot(*(c - d)) > 4 * A for d in cs[-200:]) and (
+            not cs or np.min(np.hypot(*(np.array(cs) - c).T)) > 4 * A
+        ):
             cs.append(c)
             ps.append(Particle(Circle(tuple(c), A), quadrupole(H, phi + rng.normal(0, 0.3))))
     return Scene(ps, interface=Micropost(Rm=RM, psi=PSI, Rring=1e-2), gamma=0.05, viscosity=3e-3)
@@ -50,7 +52,13 @@ def naive(scene: Scene):
 
 def reference(scene: Scene) -> float:
     ell = A
-    ps = [Particle(Circle((p.shape.centre[0] / ell, p.shape.centre[1] / ell), 1.0), quadrupole(p.height.amplitude / ell, p.height.phase)) for p in scene.particles]
+    ps = [
+        Particle(
+            Circle((p.shape.centre[0] / ell, p.shape.centre[1] / ell), 1.0),
+            quadrupole(p.height.amplitude / ell, p.height.phase),
+        )
+        for p in scene.particles
+    ]
     sol = solve(ps, host=PostHost(RM / ell, PSI), container=Circle((0, 0), 1e-2 / ell), tol=1e-12)
     return sol.energy * scene.gamma * ell**2
 
@@ -62,14 +70,14 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
     for n in sizes:
         scene = crowd(n)
         t = time.perf_counter()
-        e_naive, f_naive = naive(scene)
+        e_naive, _ = naive(scene)
         t_naive = time.perf_counter() - t
         ref = reference(scene) if n <= 10 else None
         for tol in tols:
             t = time.perf_counter()
             try:
                 m = compile(scene, tol=tol, relative=True)
-                e, f = m.energy(), m.forces()
+                e, _ = m.energy(), m.forces()
             except ValueError as err:
                 rows.append([str(n), f"{tol:g}", "-", f"{t_naive:.3g}", "-", "-", "-", "-", str(err)[:60]])
                 continue
@@ -89,5 +97,15 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
                     f"{abs(e - e_naive) / abs(e):.1e}",
                 ]
             )
-    head = ["N", "tol (rel.)", "compiled s", "naive s", "speed-up", "compiled err vs solve", "naive err vs solve", "bound (rel.)", "|compiled - naive| (rel.)"]
+    head = [
+        "N",
+        "tol (rel.)",
+        "compiled s",
+        "naive s",
+        "speed-up",
+        "compiled err vs solve",
+        "naive err vs solve",
+        "bound (rel.)",
+        "|compiled - naive| (rel.)",
+    ]
     return _table(head, rows)

@@ -41,7 +41,9 @@ def _energy(args):
     if args.json:
         print(json.dumps(out, indent=1))
     else:
-        print(f"energy {out['energy_J']:.10e} J ({out['energy_kT']:.6g} kT), error bound {out['error_bound_J']:.2e} J")
+        print(
+            f"energy {out['energy_J']:.10e} J ({out['energy_kT']:.6g} kT), error bound {out['error_bound_J']:.2e} J"
+        )
         for k, ((fx, fy), t) in enumerate(zip(out["forces_N"], out["torques_Nm"], strict=True)):
             print(f"particle {k}: force ({fx:.6e}, {fy:.6e}) N, torque {t:.6e} N m")
     return 0
@@ -51,7 +53,15 @@ def _run(args):
     from capsym.scene.dynamics import run
 
     scene = _load(args)
-    path = run(scene, args.time, n_out=args.points, rtol=args.rtol, max_steps=args.max_steps, time_limit=args.time_limit, progress=None if not args.quiet else False)
+    path = run(
+        scene,
+        args.time,
+        n_out=args.points,
+        rtol=args.rtol,
+        max_steps=args.max_steps,
+        time_limit=args.time_limit,
+        progress=None if not args.quiet else False,
+    )
     if args.out:
         path.to_csv(args.out)
     if args.plot:
@@ -115,8 +125,12 @@ def add_commands(sub) -> None:
     p.set_defaults(run=_guarded(_run))
     p = group.add_parser("sweep", help="a parameter grid, each point a Dask task")
     p.add_argument("scene")
-    p.add_argument("--set", action="append", required=True, metavar="KEY=START:STOP:N", help="a swept key (repeatable)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: an embedded local cluster)")
+    p.add_argument(
+        "--set", action="append", required=True, metavar="KEY=START:STOP:N", help="a swept key (repeatable)"
+    )
+    p.add_argument(
+        "--scheduler", help="address of an existing Dask scheduler (default: an embedded local cluster)"
+    )
     p.add_argument("--serial", action="store_true", help="in this process, without Dask")
     p.add_argument("--out", help="results CSV (default: print)")
     p.set_defaults(run=_guarded(_sweep))

@@ -57,9 +57,8 @@ import numpy as np
 
 from capsym import bipolar, curvature, micropost
 from capsym import pair as pairs
-from capsym.meniscus import Circle, Particle, solve
+from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
-from capsym.meniscus import Saddle
 from capsym.meniscus.heights import Constant, Undulation, _Sum
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
@@ -177,7 +176,13 @@ def _host_quadrupole(z, a, interface, ell, lc_log):
 
 def _post_kw(interface, ell, lc_log):
     lc = math.inf if lc_log else interface.lc / ell
-    return {"Rm": interface.Rm / ell, "psi": interface.psi, "Hm": interface.Hm / ell, "Rring": interface.Rring / ell, "lc": lc}
+    return {
+        "Rm": interface.Rm / ell,
+        "psi": interface.psi,
+        "Hm": interface.Hm / ell,
+        "Rring": interface.Rring / ell,
+        "lc": lc,
+    }
 
 
 def _post_dc0(L, interface, ell, lc_log):
@@ -204,7 +209,11 @@ def _prepare(scene: Scene, ell: float, lc_log: bool) -> _Prep:
     step = 1e-6
     dqh = np.column_stack(
         [
-            (_host_quadrupole(z + d, a, scene.interface, ell, lc_log) - _host_quadrupole(z - d, a, scene.interface, ell, lc_log)) / (2 * step)
+            (
+                _host_quadrupole(z + d, a, scene.interface, ell, lc_log)
+                - _host_quadrupole(z - d, a, scene.interface, ell, lc_log)
+            )
+            / (2 * step)
             for d in (step, 1j * step)
         ]
     )
@@ -228,7 +237,11 @@ def _host_terms(prep: _Prep, scene: Scene, ell: float, share: float):
         H0, dc0 = iface.H0 * ell, iface.dc0 * ell
         E = curvature.curvature_energy(dc0, a=prep.a, h=h, alpha=alpha, H0=H0, closure=closure)
         T = curvature.curvature_torque(dc0, a=prep.a, h=h, alpha=alpha) * (0.5 if closure == "paper" else 1.0)
-        info = {"kind": "curved", "terms": f"curvature_energy ({closure} closure)", "H0 on pairs": "not modelled" if H0 else "none"}
+        info = {
+            "kind": "curved",
+            "terms": f"curvature_energy ({closure} closure)",
+            "H0 on pairs": "not modelled" if H0 else "none",
+        }
         return np.asarray(E, float), F, np.asarray(T, float), 0.0, info
     w = prep.z - complex(*iface.centre) / ell
     L, phi = np.abs(w), np.angle(w)
@@ -242,8 +255,12 @@ def _host_terms(prep: _Prep, scene: Scene, ell: float, share: float):
         axis = np.where(dc0 >= 0, phi, phi + math.pi / 2)
         alpha = -np.angle(prep.Q) / 2 - axis
         e = curvature.curvature_energy(np.abs(dc0), a=prep.a, h=h, alpha=alpha, H0=H0, closure=closure)
-        fr = curvature.curvature_force(np.abs(dc0), np.sign(dc0) * grad, a=prep.a, h=h, alpha=alpha, closure=closure)
-        t = curvature.curvature_torque(np.abs(dc0), a=prep.a, h=h, alpha=alpha) * (0.5 if closure == "paper" else 1.0)
+        fr = curvature.curvature_force(
+            np.abs(dc0), np.sign(dc0) * grad, a=prep.a, h=h, alpha=alpha, closure=closure
+        )
+        t = curvature.curvature_torque(np.abs(dc0), a=prep.a, h=h, alpha=alpha) * (
+            0.5 if closure == "paper" else 1.0
+        )
         if not lc_log:  # the mean-curvature term pi a^4 H0^2 / 4 varies with L
             d = 1e-5 * L
             Hp = micropost.mean_curvature(L + d, **kw)
@@ -323,7 +340,9 @@ def _tail(prep: _Prep, rc: float) -> float:
     e = np.array([rc])
     R, P, eR, eP = _far_RP(e, np.array([amax]), bipolar.SERIES_ORDER)
     # R(r) <= R(rc) (rc/r)^8 and |P(r)| <= |P(rc)| (rc/r)^4 (one-signed series in (a/r)^2)
-    per = 2 * q.sum() * qmax * (R[0] + eR[0]) * rc**8 * packing(8) + q.sum() * qmax * (abs(P[0]) + eP[0]) * rc**4 * packing(4)
+    per = 2 * q.sum() * qmax * (R[0] + eR[0]) * rc**8 * packing(8) + q.sum() * qmax * (
+        abs(P[0]) + eP[0]
+    ) * rc**4 * packing(4)
     return float(per / 2 * 2)  # each pair counted twice, the self part for both members
 
 
@@ -348,8 +367,8 @@ def _pair_values(method, order, r, a, q1, q2, theta):
     with warnings.catch_warnings():
         # capsym.bipolar stores the complex step's error estimates in a real array (harmless)
         warnings.simplefilter("ignore", np.exceptions.ComplexWarning)
-        fR, efR = pairs.force(r, a=a, h1=one, h2=zero, **kw)
-        fS, efS = pairs.force(r, a=a, h1=one, h2=one, **kw)
+        fR, _ = pairs.force(r, a=a, h1=one, h2=zero, **kw)
+        fS, _ = pairs.force(r, a=a, h1=one, h2=one, **kw)
     dR, dP = -fR, -(fS - 2 * fR)
     e4 = np.exp(4j * theta)
     mix = q1 * q2 * e4
@@ -418,10 +437,14 @@ def _cluster_solve(scene, members, ell, tol_share):
     if isinstance(iface, Curved):
         host = Saddle(iface.dc0 * ell, iface.axis)
         a = np.array([p.shape.size for p in scaled])
-        extra = float(np.sum(math.pi * a**4 * (iface.H0 * ell) ** 2 / 4))  # the mean-curvature terms, per particle
+        extra = float(
+            np.sum(math.pi * a**4 * (iface.H0 * ell) ** 2 / 4)
+        )  # the mean-curvature terms, per particle
     elif isinstance(iface, Micropost):
         if math.isfinite(iface.lc):
-            raise SceneError("interface.lc: a cluster solve near the post needs lc = inf (the meniscus solver has no gravity)")
+            raise SceneError(
+                "interface.lc: a cluster solve near the post needs lc = inf (the meniscus solver has no gravity)"
+            )
         c = (iface.centre[0] / ell, iface.centre[1] / ell)
         host = PostHost(iface.Rm / ell, iface.psi, iface.Hm / ell, c)
         if math.isfinite(iface.Rring):
@@ -467,7 +490,7 @@ def _scaled(p: Particle, ell: float) -> Particle:
 # ---------------------------------------------------------------- compile
 
 
-def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # noqa: A001 (the issue's name)
+def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     """Compile a scene into the cheapest model whose error bound meets ``tol``.
 
     Parameters
@@ -541,12 +564,18 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # 
         if scale == 0 and n == 1 and iface is None:
             scale = 0.0  # one particle on a planar interface: the energy is zero, exactly
         elif scale == 0:
-            raise SceneError("tol: a relative tolerance needs a non-zero energy; this scene's is zero to leading order (give an absolute tol)")
+            raise SceneError(
+                "tol: a relative tolerance needs a non-zero energy; this scene's is zero to leading order (give an absolute tol)"
+            )
         tol_abs = tol * scale
     else:
         tol_abs = tol / unit
 
-    parts = [k for k in _SHARES if not ((k == "host" and iface is None) or (k == "post" and not isinstance(iface, Micropost)))]
+    parts = [
+        k
+        for k in _SHARES
+        if not ((k == "host" and iface is None) or (k == "post" and not isinstance(iface, Micropost)))
+    ]
     total = sum(_SHARES[k] for k in parts)
     share = {k: tol_abs * _SHARES[k] / total for k in parts}
     spent = dict.fromkeys(parts, 0.0)
@@ -667,12 +696,24 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # 
         E += sol.energy + extra - float(np.sum(E_host[g]))
         F[g] += sol.forces[:, 0] + 1j * sol.forces[:, 1] - F_host[g]
         T[g] += sol.torques - T_host[g]
-        clusters.append({"members": [int(k) for k in g], "energy": float(sol.energy), "error": float(sol.error), "nodes": int(np.sum(sol.nodes))})
+        clusters.append(
+            {
+                "members": [int(k) for k in g],
+                "energy": float(sol.energy),
+                "error": float(sol.error),
+                "nodes": int(np.sum(sol.nodes)),
+            }
+        )
         pair_err += float(sol.error)
     spent["clusters"] = float(sum(c["error"] for c in clusters))
     bound = float(sum(spent.values()))
     t2 = time.perf_counter()
-    if relative and bound > tol * abs(E) * (1 + 1e-9) and (_scale is None or _scale > abs(E) * 1.0001) and E != 0:
+    if (
+        relative
+        and bound > tol * abs(E) * (1 + 1e-9)
+        and (_scale is None or _scale > abs(E) * 1.0001)
+        and E != 0
+    ):
         # the first estimate of the energy's scale was too large: plan again with the energy found
         return compile(scene, tol=tol, relative=True, _scale=abs(E) * 0.999)
     if bound > tol_abs * (1 + 1e-9):
@@ -683,7 +724,7 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:  # 
         )
     pair_info = {
         "neighbour radius": rc * ell,
-        "enumerated": int(len(r)),
+        "enumerated": len(r),
         "neglected": int(neglected.sum()),
         "unenumerated bound (J)": tail * unit,
         "cluster": int(in_cluster.sum()),

@@ -12,6 +12,7 @@ gap between two footprints' bounding circles, or between a particle and the post
 
 from __future__ import annotations
 
+import itertools
 import math
 import sys
 import time
@@ -147,7 +148,11 @@ def run(
 
     if not isinstance(scene, Scene):
         raise SceneError(f"scene: expected a Scene; got {scene!r}")
-    if isinstance(t_end, bool) or not isinstance(t_end, int | float) or not (math.isfinite(t_end) and t_end > 0):
+    if (
+        isinstance(t_end, bool)
+        or not isinstance(t_end, int | float)
+        or not (math.isfinite(t_end) and t_end > 0)
+    ):
         raise SceneError(f"t_end: expected a time > 0 (s); got {t_end!r}")
     if isinstance(n_out, bool) or not isinstance(n_out, int) or n_out < 2:
         raise SceneError(f"n_out: expected an integer >= 2; got {n_out!r}")
@@ -168,7 +173,9 @@ def run(
     else:
         fixed = np.asarray(external, dtype=float)
         if fixed.shape != (n, 2) or not np.all(np.isfinite(fixed)):
-            raise SceneError(f"external: expected an (N, 2) array of finite forces (N = {n}); got shape {fixed.shape}")
+            raise SceneError(
+                f"external: expected an (N, 2) array of finite forces (N = {n}); got shape {fixed.shape}"
+            )
         force_ext = lambda t, pos: fixed  # noqa: E731
     tol = scene.tol if tol is None else tol
     relative = scene.relative if relative is None else relative
@@ -213,7 +220,7 @@ def run(
         ts, ys, stop, t_stop = [0.0], [y], "end", float(t_end)
         atol = np.concatenate([np.full(2 * n, rt * ell), np.full(n, rt)])
         cap = math.inf
-        for t0, t1 in zip(times[:-1], times[1:], strict=True):
+        for t0, t1 in itertools.pairwise(times):
             t = t0
             try:
                 while t < t1 and stop == "end":
@@ -222,9 +229,13 @@ def run(
                     speed = float(np.max(np.abs(rate(t, y)[: 2 * n]))) + 1e-300
                     dt = min(t1 - t, max(0.25 * gap / speed, 1e-12 * float(t_end)), cap)
                     try:
-                        sol = solve_ivp(rate, (t, t + dt), y, method=method, rtol=rt, atol=atol, events=contact)
+                        sol = solve_ivp(
+                            rate, (t, t + dt), y, method=method, rtol=rt, atol=atol, events=contact
+                        )
                     except _Overlap:
-                        cap = dt / 4  # a trial stage overlapped: the particles accelerate, take shorter sub-steps
+                        cap = (
+                            dt / 4
+                        )  # a trial stage overlapped: the particles accelerate, take shorter sub-steps
                         continue
                     cap = 2 * dt
                     if sol.status == -1:
@@ -259,7 +270,12 @@ def run(
             bar.close()
     positions = ys[:, : 2 * n].reshape(len(ts), n, 2)
     angles = ys[:, 2 * n :]
-    energies = np.array([compile(scene.moved(p, a), tol=tol, relative=relative).energy() for p, a in zip(positions, angles, strict=True)])
+    energies = np.array(
+        [
+            compile(scene.moved(p, a), tol=tol, relative=relative).energy()
+            for p, a in zip(positions, angles, strict=True)
+        ]
+    )
     err = None
     if error:
         ts2, ys2, _, _ = integrate(min(rtol * 100, 1e-2), None)

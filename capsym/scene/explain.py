@@ -46,5 +46,7 @@ def explain(model, as_dict: bool = False):
     if data["clusters"]:
         rows += ["", "cluster solves (capsym.meniscus.solve)"]
         for c in data["clusters"]:
-            rows.append(f"  particles {c['members']}: energy {c['energy']:.6e}, error {c['error']:.1e}, {c['nodes']} nodes")
+            rows.append(
+                f"  particles {c['members']}: energy {c['energy']:.6e}, error {c['error']:.1e}, {c['nodes']} nodes"
+            )
     return "\n".join(rows)

@@ -79,16 +79,22 @@ class Micropost:
         object.__setattr__(self, "psi", psi)
         rring = _number("interface.Rring", self.Rring, positive=True, finite=False)
         if not rring > self.Rm:
-            raise SceneError(f"interface.Rring: expected a ring larger than the post (> Rm = {self.Rm}); got {rring}")
+            raise SceneError(
+                f"interface.Rring: expected a ring larger than the post (> Rm = {self.Rm}); got {rring}"
+            )
         object.__setattr__(self, "Rring", rring)
         object.__setattr__(self, "lc", _number("interface.lc", self.lc, positive=True, finite=False))
         if math.isfinite(self.lc) and not math.isfinite(rring):
-            raise SceneError("interface.Rring: a finite capillary length needs a finite ring (the Bessel host)")
+            raise SceneError(
+                "interface.Rring: a finite capillary length needs a finite ring (the Bessel host)"
+            )
         object.__setattr__(self, "Hm", _number("interface.Hm", self.Hm))
         c = self.centre
         if not isinstance(c, list | tuple) or len(c) != 2:
             raise SceneError(f"interface.centre: expected [x, y]; got {c!r}")
-        object.__setattr__(self, "centre", (_number("interface.centre[0]", c[0]), _number("interface.centre[1]", c[1])))
+        object.__setattr__(
+            self, "centre", (_number("interface.centre[0]", c[0]), _number("interface.centre[1]", c[1]))
+        )
 
 
 @dataclass(frozen=True)
@@ -167,12 +173,16 @@ class Scene:
         object.__setattr__(self, "wanted", wanted)
         if self.drag is not None:
             if len(self.drag) != len(self.particles):
-                raise SceneError(f"drag: expected one (translation, rotation) per particle; got {len(self.drag)}")
+                raise SceneError(
+                    f"drag: expected one (translation, rotation) per particle; got {len(self.drag)}"
+                )
             drag = []
             for k, d in enumerate(self.drag):
                 if not isinstance(d, list | tuple) or len(d) != 2:
                     raise SceneError(f"particles[{k}].drag: expected [translation, rotation]; got {d!r}")
-                drag.append(tuple(_number(f"particles[{k}].drag[{i}]", v, positive=True) for i, v in enumerate(d)))
+                drag.append(
+                    tuple(_number(f"particles[{k}].drag[{i}]", v, positive=True) for i, v in enumerate(d))
+                )
             object.__setattr__(self, "drag", drag)
         _check_overlaps(self.particles, self.interface)
 
@@ -230,12 +240,17 @@ def _check_overlaps(particles, interface):
             if isinstance(shapes[i], Circle) and isinstance(shapes[j], Circle):
                 raise SceneError(f"particles[{i}] and particles[{j}]: they overlap (gap {gap:.3g} m)")
             near = approaches([shapes[i], shapes[j]], within=0.5 * min(sizes[i], sizes[j]))
-            nested = inside(shapes[i], shapes[j].z(np.array([0.0])))[0] or inside(shapes[j], shapes[i].z(np.array([0.0])))[0]
+            nested = (
+                inside(shapes[i], shapes[j].z(np.array([0.0])))[0]
+                or inside(shapes[j], shapes[i].z(np.array([0.0])))[0]
+            )
             if nested or any(a.distance < 1e-9 * max(sizes[i], sizes[j]) for a in near):
                 raise SceneError(f"particles[{i}] and particles[{j}]: they overlap or touch")
     if isinstance(interface, Micropost):
         L = np.hypot(*(centres - np.array(interface.centre)).T)
         for k in np.flatnonzero(L - sizes <= interface.Rm):
-            raise SceneError(f"particles[{k}]: it overlaps the post (centre {L[k]:.3g} m from the post's axis)")
+            raise SceneError(
+                f"particles[{k}]: it overlaps the post (centre {L[k]:.3g} m from the post's axis)"
+            )
         for k in np.flatnonzero(L + sizes >= interface.Rring):
             raise SceneError(f"particles[{k}]: it lies outside the ring Rring = {interface.Rring:.3g} m")

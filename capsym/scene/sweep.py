@@ -11,10 +11,10 @@ from __future__ import annotations
 import copy
 import itertools
 import re
-import tomllib
 from pathlib import Path
 
 import numpy as np
+import tomllib
 
 from capsym.scene.model import SceneError
 
@@ -85,8 +85,18 @@ def evaluate(data: dict) -> dict:
         scene = from_dict(data)
         model = compile(scene)
     except SceneError as err:
-        return {"energy_J": float("nan"), "energy_kT": float("nan"), "error_bound_J": float("nan"), "error": str(err)}
-    return {"energy_J": model.energy(), "energy_kT": model.energy_kT(), "error_bound_J": model.error_bound, "error": ""}
+        return {
+            "energy_J": float("nan"),
+            "energy_kT": float("nan"),
+            "error_bound_J": float("nan"),
+            "error": str(err),
+        }
+    return {
+        "energy_J": model.energy(),
+        "energy_kT": model.energy_kT(),
+        "error_bound_J": model.error_bound,
+        "error": "",
+    }
 
 
 def sweep(path, sets, *, scheduler=None, serial=False, client=None):
@@ -115,7 +125,17 @@ def sweep(path, sets, *, scheduler=None, serial=False, client=None):
             with Client(scheduler) as c:
                 results = c.gather(c.map(evaluate, datas, pure=False))
         else:
-            with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp://", host="127.0.0.1", dashboard_address=None) as cluster, Client(cluster) as c:
+            with (
+                LocalCluster(
+                    n_workers=2,
+                    threads_per_worker=1,
+                    processes=False,
+                    protocol="tcp://",
+                    host="127.0.0.1",
+                    dashboard_address=None,
+                ) as cluster,
+                Client(cluster) as c,
+            ):
                 results = c.gather(c.map(evaluate, datas, pure=False))
     return [{**p, **r} for (p, _), r in zip(points, results, strict=True)]
 
@@ -125,4 +145,6 @@ def to_csv(rows, path) -> None:
     with open(path, "w", encoding="utf-8") as out:
         out.write(",".join(keys) + "\n")
         for row in rows:
-            out.write(",".join(repr(row[k]) if isinstance(row[k], float) else f'"{row[k]}"' for k in keys) + "\n")
+            out.write(
+                ",".join(repr(row[k]) if isinstance(row[k], float) else f'"{row[k]}"' for k in keys) + "\n"
+            )

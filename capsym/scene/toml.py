@@ -37,8 +37,9 @@ from __future__ import annotations
 
 import math
 import re
-import tomllib
 from pathlib import Path
+
+import tomllib
 
 from capsym.meniscus import Circle, Ellipse, Particle, Polygon, elliptic_quadrupole, quadrupole, undulation
 from capsym.meniscus.heights import Constant, EllipticQuadrupole, Undulation, _Sum
@@ -119,11 +120,17 @@ def _get(loc, table, key, prefix, kind, default=...):
         "number": lambda v: isinstance(v, int | float) and not isinstance(v, bool),
         "boolean": lambda v: isinstance(v, bool),
         "string": lambda v: isinstance(v, str),
-        "point": lambda v: isinstance(v, list) and len(v) == 2 and all(isinstance(x, int | float) and not isinstance(x, bool) for x in v),
+        "point": lambda v: (
+            isinstance(v, list)
+            and len(v) == 2
+            and all(isinstance(x, int | float) and not isinstance(x, bool) for x in v)
+        ),
         "list": lambda v: isinstance(v, list),
     }[kind]
     if not ok(value):
-        _fail(loc, full, f"expected {'[x, y] (two numbers)' if kind == 'point' else 'a ' + kind}; got {value!r}")
+        _fail(
+            loc, full, f"expected {'[x, y] (two numbers)' if kind == 'point' else 'a ' + kind}; got {value!r}"
+        )
     return value
 
 
@@ -223,7 +230,9 @@ def _particle(loc, table, prefix):
             shape = Ellipse(centre, a, b, _get(loc, table, "angle", prefix, "number", 0.0))
         else:
             if "centre" in table:
-                _fail(loc, f"{prefix}centre", "a polygon's centre is its vertices' centroid: give vertices only")
+                _fail(
+                    loc, f"{prefix}centre", "a polygon's centre is its vertices' centroid: give vertices only"
+                )
             vertices = _get(loc, table, "vertices", prefix, "list")
             radius = _get(loc, table, "corner_radius", prefix, "number")
             if not radius > 0:
@@ -238,7 +247,11 @@ def _particle(loc, table, prefix):
     if offset:
         parts.append(offset)
     if "h" in table:
-        parts.append(quadrupole(_get(loc, table, "h", prefix, "number"), _get(loc, table, "alpha", prefix, "number", 0.0)))
+        parts.append(
+            quadrupole(
+                _get(loc, table, "h", prefix, "number"), _get(loc, table, "alpha", prefix, "number", 0.0)
+            )
+        )
     elif "alpha" in table:
         _fail(loc, f"{prefix}alpha", "given without h (the quadrupole's amplitude)")
     if "H" in table:
@@ -259,7 +272,7 @@ def _particle(loc, table, prefix):
     drag = None
     if "drag" in table:
         drag = _get(loc, table, "drag", prefix, "point")
-        for i, v in enumerate(drag):
+        for v in drag:
             if not v > 0:
                 _fail(loc, f"{prefix}drag", f"expected two drag coefficients > 0; got {drag!r}")
     return Particle(shape, height, free), drag
@@ -290,7 +303,9 @@ def _modes(height):
         elif isinstance(p, EllipticQuadrupole) and H is None:
             H = p.H
         else:
-            raise SceneError(f"particles: contact-line data {p!r} cannot be written to a scene file (give modes)")
+            raise SceneError(
+                f"particles: contact-line data {p!r} cannot be written to a scene file (give modes)"
+            )
     return offset, quad, H, modes
 
 
@@ -307,7 +322,14 @@ def write(scene: Scene, path=None) -> str:
     ]
     i = scene.interface
     if isinstance(i, Curved):
-        out += ["", "[interface]", 'kind = "curved"', f"H0 = {_float(i.H0)}", f"dc0 = {_float(i.dc0)}", f"axis = {_float(i.axis)}"]
+        out += [
+            "",
+            "[interface]",
+            'kind = "curved"',
+            f"H0 = {_float(i.H0)}",
+            f"dc0 = {_float(i.dc0)}",
+            f"axis = {_float(i.axis)}",
+        ]
     elif isinstance(i, Micropost):
         out += ["", "[interface]", 'kind = "micropost"']
         out += [f"{k} = {_float(getattr(i, k))}" for k in ("Rm", "psi", "Rring", "lc", "Hm")]
@@ -317,13 +339,21 @@ def write(scene: Scene, path=None) -> str:
         s = p.shape
         out += ["", "[[particles]]"]
         if isinstance(s, Circle):
-            out += ['shape = "circle"', f"centre = [{_float(s.centre[0])}, {_float(s.centre[1])}]", f"radius = {_float(s.radius)}"]
+            out += [
+                'shape = "circle"',
+                f"centre = [{_float(s.centre[0])}, {_float(s.centre[1])}]",
+                f"radius = {_float(s.radius)}",
+            ]
         elif isinstance(s, Ellipse):
             out += ['shape = "ellipse"', f"centre = [{_float(s.centre[0])}, {_float(s.centre[1])}]"]
             out += [f"a = {_float(s.a)}", f"b = {_float(s.b)}", f"angle = {_float(s.angle)}"]
         elif isinstance(s, Polygon):
             vertices = ", ".join(f"[{_float(x)}, {_float(y)}]" for x, y in s.vertices)
-            out += ['shape = "polygon"', f"vertices = [{vertices}]", f"corner_radius = {_float(s.corner_radius)}"]
+            out += [
+                'shape = "polygon"',
+                f"vertices = [{vertices}]",
+                f"corner_radius = {_float(s.corner_radius)}",
+            ]
         else:
             raise SceneError(f"particles[{k}].shape: a {type(s).__name__} cannot be written to a scene file")
         offset, quad, H, modes = _modes(p.height)
@@ -334,7 +364,9 @@ def write(scene: Scene, path=None) -> str:
         if H is not None:
             out.append(f"H = {_float(H)}")
         if modes:
-            out.append("undulations = [" + ", ".join(f"[{n}, {_float(a)}, {_float(ph)}]" for n, a, ph in modes) + "]")
+            out.append(
+                "undulations = [" + ", ".join(f"[{n}, {_float(a)}, {_float(ph)}]" for n, a, ph in modes) + "]"
+            )
         out.append("free = " + ('"heave"' if p.free == "heave" else "true" if p.free else "false"))
         if drags is not None:
             out.append(f"drag = [{_float(drags[k][0])}, {_float(drags[k][1])}]")
