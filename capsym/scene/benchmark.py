@@ -79,7 +79,20 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
                 m = compile(scene, tol=tol, relative=True)
                 e, _ = m.energy(), m.forces()
             except ValueError as err:
-                rows.append([str(n), f"{tol:g}", "-", f"{t_naive:.3g}", "-", "-", "-", "-", str(err)[:60]])
+                achieved = float(str(err).split("achieved is ")[1].split(" J")[0])
+                rows.append(
+                    [
+                        str(n),
+                        f"{tol:g}",
+                        f"{time.perf_counter() - t:.3g}",
+                        f"{t_naive:.3g}",
+                        "-",
+                        "-",
+                        "-",
+                        f"unreachable: {achieved / abs(e_naive):.1e}",
+                        "-",
+                    ]
+                )
                 continue
             t_c = time.perf_counter() - t
             err_c = "-" if ref is None else f"{abs(e - ref) / abs(ref):.1e}"

@@ -350,7 +350,8 @@ def _packing(prep, rc, p):
     """sum_j r_j^-p over centres beyond rc, bounded by their packing (see ``_tail``)."""
     amax, inner = prep.a.max(), prep.inner.min()
     u = rc - 2 * amax
-    return 2 / inner**2 * (u ** (2 - p) / (p - 2) + amax * u ** (1 - p) / (p - 1))
+    dense = 2 / inner**2 * (u ** (2 - p) / (p - 2) + amax * u ** (1 - p) / (p - 1))
+    return min(dense, len(prep.z) / rc**p)  # or: at most every particle, each beyond rc
 
 
 def _pair_values(method, order, r, a, q1, q2, theta):
@@ -590,7 +591,16 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     rc = max(_NEGLECT_MIN * prep.a.max(), 2.5 * prep.a.max())
     if n <= _ALL_PAIRS:
         rc = span  # few particles: every pair is enumerated, nothing is left to the packing bound
-    while rc < span and _tail(prep, rc) > share["neglected"] / 2:
+
+    def three_tail(rc):
+        # the unenumerated part of every g_i: 72 pi sum a^4 ((g + t)^2 - g^2) <= 72 pi a^4 N t (2 g_max + t)
+        t = float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
+        g_max = float(qe.max() * prep.a.max() ** 2 * _packing(prep, 2 * prep.a.max() + prep.inner.min(), 4))
+        return _THREE_BODY * prep.a.max() ** 4 * n * t * (2 * g_max + t)
+
+    while rc < span and (
+        _tail(prep, rc) > share["neglected"] / 2 or three_tail(rc) > share["three-body"] / 4
+    ):
         rc *= 1.5
     tail = 0.0 if rc >= span else _tail(prep, rc)
     ij = tree.query_pairs(rc, output_type="ndarray") if n > 1 else np.zeros((0, 2), int)
