@@ -524,6 +524,7 @@ TABLES = {
     "elongated": elongated_table,
     "meniscus": lambda points: __import__("capsym.meniscus.benchmark", fromlist=["x"]).meniscus_table(points),
     "repulsion": lambda points: __import__("capsym.repulsion").repulsion.bench(min(points, 10**5)),
+    "scene": lambda points: __import__("capsym.scene.benchmark", fromlist=["x"]).scene_table(),
 }
 
 

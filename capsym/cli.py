@@ -503,7 +503,14 @@ def _parser() -> argparse.ArgumentParser:
         help="bootstrap replicates for the uncertainty (0 to 1e4, default 100)",
     )
     p.set_defaults(run=_fit)
+    _scene_commands(sub)
     return parser
+
+
+def _scene_commands(sub) -> None:
+    from capsym.scene.cli import add_commands
+
+    add_commands(sub)
 
 
 if __name__ == "__main__":
