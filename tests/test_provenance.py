@@ -7,6 +7,8 @@ from pathlib import Path
 import pytest
 
 from capsym.engine import Verdict, entries, is_zero
+from capsym.sections import OWN
+from capsym.sections import PAPER as SECTIONS
 
 PAPER = Path(__file__).resolve().parents[2] / "shared" / "paper" / "capillary-interactions-review.tex"
 KEYS = [e.key for e in entries()]
@@ -39,6 +41,9 @@ def test_labels_and_sections_exist(session, paper, key):
     r = session.derive(key)
     if r.label:
         assert f"\\label{{{r.label}}}" in paper
+    if r.section in {SECTIONS[slug] for slug in OWN}:
+        assert r.verdict is Verdict.NOT_PRINTED and not r.label  # capsym's own: nothing printed
+        return
     flat = paper.replace("\\section{ ", "\\section{")
     # a section of PAPER may be a subsection of the paper's (Non-spherical particles)
     assert f"\\section{{{r.section}}}" in flat or f"\\subsection{{{r.section}}}" in flat

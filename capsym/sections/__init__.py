@@ -6,7 +6,7 @@
 
 import importlib
 
-__all__ = ["MODULES", "PAPER", "load"]
+__all__ = ["MODULES", "OWN", "PAPER", "load"]
 
 #: slug -> the paper's section title, in the paper's order
 PAPER = {
@@ -22,6 +22,9 @@ PAPER = {
     "micropost": "Curved interface",
     "meniscus": "The general meniscus (capsym's solver, not a section of the review)",
 }
+
+#: slugs of PAPER that are capsym's own (its solvers' mathematics), not sections of the review
+OWN = frozenset({"meniscus"})
 
 #: modules of capsym.sections holding derivations, in the paper's order
 MODULES = (
