@@ -181,10 +181,16 @@ def _result(result: Result, proved: bool) -> str:
     if result.verdict is Verdict.NOT_PRINTED:
         lines.append("Not printed in the paper.\n")
     else:
-        lines.append(f"Printed: \\[ {result.printed_display} \\]")
+        lines.append(f"Printed: {_printed(result)}")
         reason = f" {_prose(result.reason)}" if result.reason else ""
         lines.append(f"Verdict: \\textbf{{{result.verdict.value}}}.{reason}\n")
     return "\n".join(lines)
+
+
+def _printed(result) -> str:
+    """The printed form as display math, or as the paper's own text where it mixes words and math."""
+    shown = result.printed_display
+    return shown if "$" in shown else f"\\[ {shown} \\]"
 
 
 def render(session: Session | None = None) -> dict[str, str]:
@@ -204,7 +210,7 @@ def render(session: Session | None = None) -> dict[str, str]:
     for r in errata:
         rows.append(
             f"\\paragraph{{{_prose(r.title)}}} {_provenance(r)} Verdict: \\textbf{{{r.verdict.value}}}.\n"
-            f"Printed: \\[ {r.printed_display} \\]\nDerived: \\[ {_relation(r)} \\]\n{_prose(r.reason)}\n"
+            f"Printed: {_printed(r)}\nDerived: \\[ {_relation(r)} \\]\n{_prose(r.reason)}\n"
         )
     files["errata.tex"] = "\\section{Errata}\n\n" + "\n".join(rows)
     inputs = "".join(f"\\input{{{slug}}}\n" for slug in slugs)
