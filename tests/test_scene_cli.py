@@ -57,22 +57,14 @@ def test_errors_are_one_line(tmp_path, capsys):
 
 
 def test_sweep_on_dask_equals_serial(tmp_path):
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
+
+    from capsym.scene.sweep import local_cluster
 
     path = next(p for p in EXAMPLES if p.stem == "pair_of_disks")
     sets = [parse_set("particles[1].centre[0]=3e-5:8e-5:4"), parse_set("particles[0].alpha=0:0.6:2")]
     serial = sweep(path, sets, serial=True)
-    with (
-        LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=False,
-            protocol="tcp://",
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as cluster,
-        Client(cluster) as client,
-    ):
+    with local_cluster() as cluster, Client(cluster) as client:
         assert len(client.scheduler_info()["workers"]) == 2
         assert client.scheduler.address.startswith("tcp://127.0.0.1:")  # loopback only
         parallel = sweep(path, sets, client=client)

@@ -37,7 +37,7 @@ def _at_scale(particles, scale, tol=1e-10, **kw):
     particles, host, container = _solver._validate(particles, kw.get("host"), kw.get("container"), tol, 1.0)
     curves = _solver._curves(particles, host, container)
     base, bumps = _solver._plan(curves, tol)
-    state = _solver._solve_once(particles, host, container, curves, base, bumps, scale, 1.0)
+    state = _solver._solve_once(host, container, curves, base, bumps, scale, 1.0)
     return state["energy"], int(np.mean(state["nodes"][: len(particles)]))
 
 

@@ -25,18 +25,22 @@ from capsym.meniscus.nodes import CurveNodes
 __all__ = ["cauchy_matrix", "double_layer_matrix", "interior_dtn", "self_block"]
 
 
-def double_layer_matrix(targets: np.ndarray, sources: CurveNodes) -> np.ndarray:
-    """K_ij = Im[zeta'_j dt / (zeta_j - z_i)] / (2 pi) for targets z_i off the source curve."""
-    weights = sources.zt * sources.dt / (2 * np.pi)
-    return np.imag(weights[None, :] / (sources.z[None, :] - targets[:, None]))
+def double_layer_matrix(targets: np.ndarray, z: np.ndarray, zt_dt: np.ndarray) -> np.ndarray:
+    """K_ij = Im[zeta'_j dt / (zeta_j - z_i)] / (2 pi): the plain trapezoidal double layer.
+
+    ``z`` and ``zt_dt`` are the source nodes and their weights zeta'(t) dt (any number of
+    curves); an entry whose target is its own source node is zero.
+    """
+    diff = z[None, :] - targets[:, None]
+    same = diff == 0
+    k = np.imag(zt_dt[None, :] / (2 * np.pi * np.where(same, 1.0, diff)))
+    k[same] = 0.0
+    return k
 
 
 def self_block(nodes: CurveNodes) -> np.ndarray:
     """The exterior limit of Re F on the curve itself: K with the singularity subtracted."""
-    diff = nodes.z[None, :] - nodes.z[:, None]
-    np.fill_diagonal(diff, 1.0)
-    k = np.imag((nodes.zt * nodes.dt / (2 * np.pi))[None, :] / diff)
-    np.fill_diagonal(k, 0.0)
+    k = double_layer_matrix(nodes.z, nodes.z, nodes.zt * nodes.dt)
     k[np.diag_indices_from(k)] = -k.sum(axis=1)
     return k
 

@@ -110,13 +110,6 @@ class CurveNodes:
         out = np.fft.ifft(1j * k * np.fft.fft(values, axis=-1), axis=-1)
         return out.real if np.isrealobj(values) else out
 
-    def tail(self, values: np.ndarray) -> float:
-        """Largest Fourier coefficient in the top quarter of modes, relative to the largest."""
-        c = np.abs(np.fft.fft(values)) / self.n
-        k = np.abs(np.fft.fftfreq(self.n, 1 / self.n))
-        top = c.max()
-        return float(c[k >= 3 * self.n / 8].max(initial=0.0) / top) if top > 0 else 0.0
-
 
 def place(shape, n_base: int, bumps: list[Bump], scale: float = 1.0, n: int | None = None) -> CurveNodes:
     """Nodes on ``shape``: n_base spread uniformly in its parameter plus the bumps, all times ``scale``.

@@ -39,9 +39,7 @@ class Operator:
         self.inside = np.concatenate([np.full(c.nodes.n, c.kind == "container", dtype=float) for c in curves])
         self.dense = self.total <= DENSE
         if self.dense:
-            diff = self.z[None, :] - self.z[:, None]
-            np.fill_diagonal(diff, 1.0)
-            m = np.imag(1j * self.weights[None, :] / diff)  # Im[zeta_j' dt / (2 pi (zeta_j - z_i))]
+            m = kernels.double_layer_matrix(self.z, self.z, 2j * np.pi * self.weights)
             for k, c in enumerate(curves):
                 rows = self.rows(k)
                 m[rows, rows] = self.blocks[k] + (np.eye(c.nodes.n) if c.kind == "container" else 0.0)

@@ -417,7 +417,7 @@ def _isolated(c: _Curve, block: np.ndarray, data: np.ndarray):
     return sigma, constant, tilt
 
 
-def _solve_once(particles, host, container, curves, base, bumps, scale, gamma):
+def _solve_once(host, container, curves, base, bumps, scale, gamma):
     for c, n, b in zip(curves, base, bumps, strict=True):
         c.nodes = place(c.shape, n, b, scale)
     sizes = [c.nodes.n for c in curves]
@@ -773,7 +773,7 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
     base, bumps = _plan(curves, tol)
     scale, previous, changes = 1.0, None, []
     while True:
-        state = _solve_once(particles, host, container, curves, base, bumps, scale, gamma)
+        state = _solve_once(host, container, curves, base, bumps, scale, gamma)
         if previous is not None:
             change = abs(state["energy"] - previous["energy"])
             self_change = float(np.max(np.abs(state["self_energies"] - previous["self_energies"])))

@@ -119,23 +119,13 @@ def sweep(path, sets, *, scheduler=None, serial=False, client=None):
     elif client is not None:
         results = client.gather(client.map(evaluate, datas, pure=False))
     else:
-        from dask.distributed import Client, LocalCluster
+        from dask.distributed import Client
 
         if scheduler is not None:
             with Client(scheduler) as c:
                 results = c.gather(c.map(evaluate, datas, pure=False))
         else:
-            with (
-                LocalCluster(
-                    n_workers=2,
-                    threads_per_worker=1,
-                    processes=False,
-                    protocol="tcp://",
-                    host="127.0.0.1",
-                    dashboard_address=None,
-                ) as cluster,
-                Client(cluster) as c,
-            ):
+            with local_cluster() as cluster, Client(cluster) as c:
                 results = c.gather(c.map(evaluate, datas, pure=False))
     return [{**p, **r} for (p, _), r in zip(points, results, strict=True)]
 
@@ -148,3 +138,17 @@ def to_csv(rows, path) -> None:
             out.write(
                 ",".join(repr(row[k]) if isinstance(row[k], float) else f'"{row[k]}"' for k in keys) + "\n"
             )
+
+
+def local_cluster():
+    """The embedded cluster: two single-threaded workers in this process, on the loopback interface only."""
+    from dask.distributed import LocalCluster
+
+    return LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=False,
+        protocol="tcp://",
+        host="127.0.0.1",
+        dashboard_address=None,
+    )
