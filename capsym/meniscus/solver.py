@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from capsym.meniscus import kernels
+from capsym.meniscus import gravity, kernels
 from capsym.meniscus.geometry import approaches, inside
 from capsym.meniscus.heights import as_height
 from capsym.meniscus.hosts import Host, Planar
@@ -176,7 +176,7 @@ class Solution:
     def slope(self, x, y):
         """grad h at points of the interface: an array (..., 2) of (dh/dx, dh/dy)."""
         z = _points(x, y, self._state)
-        g = np.conj(_field(self._state, z)[1]) + self._state["host"].gradient(z)
+        g = _field(self._state, z)[1] + self._state["host"].gradient(z)
         return np.stack([g.real, g.imag], axis=-1)
 
     def excess_area_density(self, x, y):
@@ -238,7 +238,11 @@ _NEAR, _REFINE_MAX = 6.0, 1024
 
 
 def _field(state, z):
-    """(eta, F') at points z: the double layers (subtracted near their curves) and logarithms.
+    """(eta, grad eta as d/dx + i d/dy) at points z: the double layers (subtracted near their curves) and logarithms.
+
+    With gravity (``state["lc"]`` finite) the modified-Helmholtz double layer is this Laplace
+    one plus a bounded difference kernel (``gravity.difference``) on the same refined nodes,
+    and the logarithms are the monopoles K0(|z - z_k| / lc).
 
     Targets within a few node spacings of a curve are evaluated on that curve refined
     (the density interpolated spectrally) until they are six fine spacings away, which
@@ -247,7 +251,8 @@ def _field(state, z):
     change over a fine spacing.
     """
     flat = z.reshape(-1)
-    eta = np.full(flat.shape, state["at_infinity"], dtype=float)
+    lc = state.get("lc")
+    eta = np.full(flat.shape, state.get("at_infinity", 0.0), dtype=float)
     deriv = np.zeros(flat.shape, complex)
     base, bumps, _ = state["plan"]
     for k, (c, sigma) in enumerate(zip(state["curves"], state["densities"], strict=True)):
@@ -270,10 +275,19 @@ def _field(state, z):
                 density = _upsample(sigma, int(f))
             e, g = _double_layer(nodes, density, flat[mask], inside=c.kind == "container")
             eta[mask] += e
-            deriv[mask] += g
-    for centre, coef in state["logs"]:
+            deriv[mask] += np.conj(g)  # grad Re F = conj(F')
+            if lc is not None:
+                e, g = gravity.difference(nodes, density, flat[mask], lc)
+                eta[mask] += e
+                deriv[mask] += g
+    if lc is not None:
+        for centre, coef, radius in state["monopoles"]:
+            g, dg = gravity.monopole(flat, centre, lc, radius)
+            eta += coef * g
+            deriv += coef * dg
+    for centre, coef in state.get("logs", ()):
         eta += coef * np.log(np.abs(flat - centre))
-        deriv += coef / (flat - centre)
+        deriv += coef / np.conj(flat - centre)
     return eta.reshape(z.shape), deriv.reshape(z.shape)
 
 
@@ -765,15 +779,23 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
     True
     """
     particles, host, container = _validate(particles, host, container, tol, gamma)
-    if not (isinstance(lc, int | float) and not isinstance(lc, bool)) or lc != math.inf:
-        raise ValueError(
-            f"lc must be math.inf: gravity (a finite capillary length) is not solved yet; got {lc!r}"
-        )
+    if isinstance(lc, bool) or not isinstance(lc, int | float) or not lc > 0 or math.isnan(lc):
+        raise ValueError(f"lc must be a capillary length > 0 (math.inf: no gravity); got {lc!r}")
+    finite = math.isfinite(lc)
+    if finite:
+        gravity.check_host(host, lc)
     curves = _curves(particles, host, container)
     base, bumps = _plan(curves, tol)
+    if finite:
+        base = gravity.resolve(curves, base, tol, float(lc))
     scale, previous, changes = 1.0, None, []
     while True:
-        state = _solve_once(host, container, curves, base, bumps, scale, gamma)
+        if finite:
+            state = gravity.solve_once(
+                host, container, curves, base, bumps, scale, gamma, float(lc), MAX_NODES
+            )
+        else:
+            state = _solve_once(host, container, curves, base, bumps, scale, gamma)
         if previous is not None:
             change = abs(state["energy"] - previous["energy"])
             self_change = float(np.max(np.abs(state["self_energies"] - previous["self_energies"])))
@@ -802,7 +824,7 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
         curves=curves,
         host=host,
         particles=particles,
-        kwargs={"host": host, "container": container, "tol": tol, "gamma": gamma},
+        kwargs={"host": host, "container": container, "lc": lc, "tol": tol, "gamma": gamma},
     )
     return Solution(
         energy=float(state["energy"]),
