@@ -270,7 +270,8 @@ def solve_once(host, container, curves, base, bumps, scale, gamma, lc, max_nodes
     state["plan"] = (base, bumps, scale)
     state["iterations"] = 0
     diam = max(2 * c.shape.size for c in curves)
-    state["rounding"] += helmholtz.rounding_floor(diam, lc) * float(np.sum(np.abs(state["self_energies"])))
+    # the self blocks' log split cancels up to I0(diameter / lc) against K0 (``helmholtz``)
+    state["rounding"] *= helmholtz.rounding_floor(diam, lc) / _EPS
     return state
 
 

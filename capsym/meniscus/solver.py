@@ -19,6 +19,9 @@ for the rest of the field (result ``meniscus.free_tilt``).  Normal derivatives o
 come from the interior Dirichlet-to-Neumann map of the double layer's interior limit, so no
 hypersingular or near-singular integral is ever formed.
 
+With gravity (finite ``lc``) the same decomposition and bookkeeping run on the
+modified-Helmholtz kernel: see ``capsym.meniscus.gravity``.
+
 Energy (gamma = 1 below; result ``meniscus.interaction_energy``):
 
     E = (1/2) int |grad eta|^2 + int grad h_host . grad eta - (1/2) sum_k int_{hole k} |grad h_host|^2
@@ -756,8 +759,21 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
         particles' fields decay, and pinned ones' tend to a constant (no net vertical force
         overall).
     lc : float
-        Capillary length.  Only ``math.inf`` (no gravity) is solved here; a finite value
-        raises ValueError.
+        Capillary length (L).  ``math.inf``: no gravity, the height is harmonic.  Finite:
+        (laplacian - 1/lc^2) h = 0 (``capsym.meniscus.gravity``); pinned particles may then
+        carry a net vertical force (a K0 monopole), free ones balance it against the liquid
+        their heave and tilt displace (result ``meniscus.gravity_free``).  The host must be
+        ``Planar`` (the other hosts are harmonic fields; ValueError); containers work.
+        Nodes are spaced at most lc / beta, beta = (ln(1/tol) + 4) / (2 pi), and the
+        assembled operator is limited to ``gravity.DENSE`` nodes (no fast multipole path
+        for this kernel), so a footprint perimeter beyond ~1000 lc at tol 1e-10 raises.
+        As lc -> infinity the solution tends to the Laplace one, algebraically (~ (a/lc)^2
+        ln lc) for particles free in heave, but only like 1/ln(lc / a) for pinned ones
+        whose Laplace solution carries net vertical forces (its logarithms, which sum to
+        zero: generic for two or more pinned particles), since each becomes a K0 monopole,
+        ln(2 lc / r) - gamma; and a lone pinned flat contact line's energy tends to 0 like
+        pi gamma H^2 / ln(2 lc / a), whereas the Laplace solve lifts the far height to H
+        at no cost.
     tol : float
         Relative tolerance on the interaction energy (floored at the rounding of the
         particles' own energies).  The solve refines every curve's nodes by 3/2 until two

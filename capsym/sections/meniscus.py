@@ -178,3 +178,190 @@ def energy_identity(d: Derivation):
         ),
         verdict=Verdict.NOT_PRINTED,
     )
+
+
+# -- gravity: (laplacian - 1/lc^2) h = 0 -----------------------------------------------------
+
+LC = sp.Symbol("l_c", positive=True)
+R_ = sp.Symbol("r", positive=True)
+HH, CC, PP, DD = sp.symbols("H C p d", real=True)
+XI = sp.Symbol("x", positive=True)  # a / lc
+
+
+@_meniscus("meniscus.gravity_energy_identity", title="With gravity the energy density is a divergence")
+def gravity_energy_identity(d: Derivation):
+    hx, hy = sp.diff(h, x), sp.diff(h, y)
+    helmholtz = sp.Derivative(h, (x, 2)) + sp.Derivative(h, (y, 2)) - h / LC**2
+    divergence = sp.Derivative(h * hx, x) + sp.Derivative(h * hy, y)
+    identity = d.step(
+        hx**2 + hy**2 + h**2 / LC**2,
+        divergence - h * helmholtz,
+        rule="div(h grad h) = |grad h|^2 + h laplacian(h): add h^2/lc^2 to both sides",
+    )
+    return d.result(
+        hx**2 + hy**2 + h**2 / LC**2,
+        identity,
+        symbols=(Symbol(x, "x", "m"), Symbol(y, "y", "m"), Symbol(LC, "capillary length", "m")),
+        conditions=(
+            "so (gamma/2) int (|grad h|^2 + h^2/lc^2) dA = -(gamma/2) sum_k oint h dh/dn ds where "
+            "(laplacian - 1/lc^2) h = 0 and h decays (n into the liquid)",
+        ),
+        verdict=Verdict.NOT_PRINTED,
+    )
+
+
+@_meniscus(
+    "meniscus.gravity_stress_divergence",
+    title="With gravity the Maxwell stress of the energy density is divergence free",
+)
+def gravity_stress_divergence(d: Derivation):
+    hx, hy = sp.diff(h, x), sp.diff(h, y)
+    density = (hx**2 + hy**2 + h**2 / LC**2) / 2
+    stress = sp.Matrix([[hx * hx - density, hx * hy], [hy * hx, hy * hy - density]])
+    divergence = sp.Matrix([sp.diff(stress[i, 0], x) + sp.diff(stress[i, 1], y) for i in range(2)])
+    helmholtz = sp.diff(h, x, 2) + sp.diff(h, y, 2) - h / LC**2
+    result = d.step(
+        divergence,
+        sp.Matrix([hx * helmholtz, hy * helmholtz]),
+        rule="d_j T_ij = h_i (laplacian(h) - h/lc^2): the gravity term's gradient h h_i / lc^2 joins the Laplacian's",
+    )
+    return d.result(
+        sp.Symbol(r"\partial_j T_{ij}"),
+        result,
+        symbols=(Symbol(x, "x", "m"), Symbol(y, "y", "m"), Symbol(LC, "capillary length", "m")),
+        conditions=(
+            "T_ij = h_i h_j - (1/2) delta_ij (|grad h|^2 + h^2/lc^2); zero where (laplacian - 1/lc^2) h = 0, "
+            "so F = -gamma oint T n ds is the force on a contact line",
+        ),
+        verdict=Verdict.NOT_PRINTED,
+    )
+
+
+def _disk_mode(n):
+    """H K_n(r/lc) / K_n(a/lc) cos(n phi) and the energy of the pinned disk, with its checked steps."""
+    return HH * sp.besselk(n, R_ / LC) / sp.besselk(n, A / LC) * sp.cos(n * phi)
+
+
+@_meniscus("meniscus.gravity_disk", title="A pinned disk with gravity: the K_n mode and its energy")
+def gravity_disk(d: Derivation):
+    energies = []
+    for n in range(5):
+        u = _disk_mode(n)
+        radial = sp.diff(u, R_, 2) + sp.diff(u, R_) / R_ + sp.diff(u, phi, 2) / R_**2 - u / LC**2
+        d.step(
+            radial,
+            0,
+            rule=f"n = {n}: the modified Bessel equation, so the mode solves (laplacian - 1/lc^2) h = 0",
+        )
+        slope = sp.diff(u, R_).subs(R_, A)
+        e = d.step(
+            -sp.Rational(1, 2) * sp.Integral((u.subs(R_, A) * slope * A), (phi, 0, 2 * sp.pi)),
+            -sp.pi
+            * (2 if n == 0 else 1)
+            / 2
+            * A
+            * HH**2
+            * sp.diff(sp.besselk(n, R_ / LC), R_).subs(R_, A)
+            / sp.besselk(n, A / LC),
+            rule=f"n = {n}: E = -(gamma/2) oint h dh/dr ds on r = a (meniscus.gravity_energy_identity), gamma = 1",
+            by=Check.INTEGRAL,
+        )
+        closed = (
+            sp.pi
+            * (2 if n == 0 else 1)
+            / 2
+            * HH**2
+            * XI
+            * (sp.besselk(n - 1, XI) + sp.besselk(n + 1, XI))
+            / (2 * sp.besselk(n, XI))
+        )
+        if n == 0:  # K_0' = -K_1 is how SymPy differentiates: the closed form is the integral's side
+            continue
+        energies.append(
+            d.step(
+                e.subs(A, XI * LC),
+                closed,
+                rule=f"n = {n}: K_n' = -(K_(n-1) + K_(n+1))/2, with x = a/lc",
+            )
+        )
+    d.use("meniscus.gravity_energy_identity")
+    return d.result(
+        sp.Symbol("E_4"),
+        energies[-1],
+        symbols=(
+            Symbol(HH, "amplitude of the pinned mode H cos(n phi)", "m"),
+            Symbol(XI, "a / lc, disk radius over capillary length", "1"),
+        ),
+        conditions=(
+            "gamma = 1; shown for n = 0..4 (n = 0: H K_0(r/lc)/K_0(a/lc), twice the cos^2 average); "
+            "E_n = (pi/2)(1 + delta_n0) H^2 x (K_(n-1)(x) + K_(n+1)(x)) / (2 K_n(x)), "
+            "-> (pi/2) n H^2 as lc -> infinity for n >= 1, -> 0 like pi H^2 / ln(2 lc/a) for n = 0",
+        ),
+        verdict=Verdict.NOT_PRINTED,
+    )
+
+
+@_meniscus(
+    "meniscus.gravity_free",
+    title="A free disk with gravity: heave and tilt balance the contact line against the displaced liquid",
+)
+def gravity_free(d: Derivation):
+    k = sp.besselk
+    # heave C of a disk with flat data H: h = (H + C) K0(r/lc)/K0(a/lc) outside; the footprint
+    # counts as interface at the plane C: (1/2) int_fp C^2/lc^2 dA = pi a^2 C^2 / (2 lc^2)
+    energy = d.premise(
+        sp.Symbol("E_C"),
+        sp.pi * (HH + CC) ** 2 * (A / LC) * k(1, A / LC) / k(0, A / LC) + sp.pi * A**2 * CC**2 / (2 * LC**2),
+        rule="meniscus.gravity_disk at n = 0 with H + C, plus the footprint's hydrostatic term "
+        "(gamma/2) int_fp rho^2/lc^2 dA for rho = C (the liquid the heave displaces)",
+    )
+    heave = d.solve(sp.Eq(sp.diff(energy, CC), 0), CC, rule="no net vertical force: E stationary in C")
+    flux = sp.Integral(
+        sp.diff((HH + CC) * k(0, R_ / LC) / k(0, A / LC), R_).subs(R_, A) * A, (phi, 0, 2 * sp.pi)
+    )
+    d.step(
+        (flux.doit() - sp.pi * A**2 * CC / LC**2).subs(CC, heave),
+        0,
+        rule="at that heave the contact line's force gamma oint dh/dn ds (n into the liquid, here -d/dr "
+        "outwards) balances the buoyancy gamma A C / lc^2 of the displaced liquid",
+    )
+    # tilt p of a disk with dipole data d cos(phi): h = (d + p a) cos(phi) K1(r/lc)/K1(a/lc)
+    tilt_energy = d.premise(
+        sp.Symbol("E_p"),
+        sp.pi / 2 * (DD + PP * A) ** 2 * (A / LC) * (k(0, A / LC) + k(2, A / LC)) / (2 * k(1, A / LC))
+        + PP**2 / 2 * (sp.pi * A**2 + sp.pi * A**4 / (4 * LC**2)),
+        rule="meniscus.gravity_disk at n = 1 with d + p a, plus (gamma/2) int_fp (p^2 + (p x)^2/lc^2) dA "
+        "(projected area and displaced liquid of the tilted footprint)",
+    )
+    tilt = d.solve(sp.Eq(sp.diff(tilt_energy, PP), 0), PP, rule="no torque: E stationary in p")
+    moment = sp.Integral(
+        sp.diff((DD + PP * A) * sp.cos(phi) * k(1, R_ / LC) / k(1, A / LC), R_).subs(R_, A)
+        * A
+        * sp.cos(phi)
+        * A,
+        (phi, 0, 2 * sp.pi),
+    )
+    condition = d.step(
+        (moment.doit() - (sp.pi * A**2 + sp.pi * A**4 / (4 * LC**2)) * PP).subs(PP, tilt),
+        0,
+        rule="at that tilt oint x dh/dn ds = (A + J_xx / lc^2) p: the contact line's torque balances the "
+        "tilted footprint's area and displaced liquid (J_xx = pi a^4 / 4)",
+    )
+    d.use("meniscus.gravity_disk")
+    return d.result(
+        sp.Symbol(r"\oint x \partial_n h \, ds - (A + J_{xx}/l_c^2) p"),
+        condition,
+        symbols=(
+            Symbol(HH, "flat contact-line height", "m"),
+            Symbol(DD, "dipole amplitude of the contact-line data", "m"),
+            Symbol(A, "disk radius", "m"),
+            Symbol(LC, "capillary length", "m"),
+        ),
+        conditions=(
+            "the footprint counts as interface at the rigid plane rho = C + p.(x - x_c): "
+            "(gamma/2) int_fp (|p|^2 + rho^2/lc^2) dA; in general oint phi dh/dn ds = <rho, phi> for "
+            "phi = 1, x - x_c, y - y_c with <u, v> = int_fp (grad u . grad v + u v / lc^2) dA",
+            "shown on a disk",
+        ),
+        verdict=Verdict.NOT_PRINTED,
+    )

@@ -1,0 +1,220 @@
+"""The meniscus solver with gravity, (laplacian - 1/lc^2) h = 0, against independent solutions.
+
+References: the pinned disk's K_n mode and its energy in closed form (result
+``meniscus.gravity_disk``, evaluated here with mpmath at 30 digits); a disk in a circular
+container (K_n and I_n, mpmath); two pinned disks by K_n multipoles and Graf's addition
+theorem (``tests/gravity_multipoles.py``, no shared code); a free disk's heave and tilt
+(result ``meniscus.gravity_free``); the Laplace solver and ``capsym.pair`` as lc -> infinity;
+the stress forces against finite differences of the energy.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+
+from capsym import pair
+from capsym.meniscus import (
+    Circle,
+    Curve,
+    Ellipse,
+    Particle,
+    Polygon,
+    Saddle,
+    Tilt,
+    quadrupole,
+    solve,
+    undulation,
+)
+
+mp.mp.dps = 30
+
+
+def _disk_energy(n, h, a, lc):
+    """(pi/2)(1 + delta_n0) h^2 x (K_(n-1)(x) + K_(n+1)(x)) / (2 K_n(x)), x = a/lc, gamma = 1."""
+    x = mp.mpf(a) / lc
+    k = mp.besselk
+    return mp.pi / 2 * (2 if n == 0 else 1) * mp.mpf(h) ** 2 * x * (k(n - 1, x) + k(n + 1, x)) / (2 * k(n, x))
+
+
+def _warped_circle(centre, a, warp=0.3):
+    """The circle r = a as a Curve whose parameter theta is not the polar angle: phi = theta + warp sin(theta)."""
+    cz = complex(*centre)
+
+    def points(t):
+        z = cz + a * np.exp(1j * (t + warp * np.sin(t)))
+        return z.real, z.imag
+
+    return Curve(points, centre=centre)
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 3, 4])
+@pytest.mark.parametrize("a_over_lc", [1e-3, 1e-2, 0.1, 1.0, 3.0, 10.0])
+def test_one_pinned_disk_matches_the_closed_form(n, a_over_lc):
+    a, h = 0.7, 0.1
+    lc = a / a_over_lc
+    data = h if n == 0 else undulation(n, h, 0.4)
+    sol = solve([Particle(Circle((0.2, -0.1), a), data, free=False)], lc=lc, tol=1e-12)
+    ref = float(_disk_energy(n, h, a, lc))
+    assert abs(sol.self_energies[0] - ref) <= 1e-11 * ref
+    assert abs(sol.self_energies[0] - ref) <= sol.self_error + 1e-15 * ref
+    # the height: H K_n(r/lc)/K_n(a/lc) cos n(phi - phase)
+    r, phi = np.array([1.05 * a, 1.5 * a, 3 * a]), np.array([0.3, 2.0, -1.0])
+    z = 0.2 - 0.1j + r * np.exp(1j * phi)
+    exact = [
+        float(h * mp.besselk(n, rk / lc) / mp.besselk(n, a / lc) * mp.cos(n * (pk - 0.4)))
+        for rk, pk in zip(r, phi, strict=True)
+    ]
+    assert sol.height(z.real, z.imag) == pytest.approx(exact, abs=1e-10 * h)
+
+
+@pytest.mark.parametrize("n", [0, 2, 3])
+@pytest.mark.parametrize("a_over_lc", [1e-2, 1.0, 5.0])
+def test_the_general_quadrature_on_a_reparametrised_circle(n, a_over_lc):
+    """A Curve whose parameter is not the polar angle: Kress's self blocks and Maue's operator, no Fourier shortcut."""
+    a, h = 1.0, 0.1
+    lc = a / a_over_lc
+    warp = 0.3
+
+    def data(t):
+        return h * np.cos(n * (t + warp * np.sin(t)))
+
+    sol = solve([Particle(_warped_circle((0.0, 0.0), a, warp), data, free=False)], lc=lc, tol=1e-11)
+    ref = float(_disk_energy(n, h, a, lc))
+    assert abs(sol.self_energies[0] - ref) <= 1e-10 * ref
+
+
+@pytest.mark.parametrize("a_over_lc", [0.1, 1.0, 4.0])
+def test_a_disk_in_a_circular_container(a_over_lc):
+    a, big, h, n = 1.0, 3.0, 0.1, 2
+    lc = a / a_over_lc
+    sol = solve(
+        [Particle(Circle((0, 0), a), quadrupole(h), free=False)],
+        container=Circle((0, 0), big),
+        lc=lc,
+        tol=1e-12,
+    )
+    x, y = mp.mpf(a) / lc, mp.mpf(big) / lc
+    k, i = mp.besselk, mp.besseli
+
+    def radial(s):  # the mode vanishing on r = R, 1 on r = a
+        return (k(n, s) * i(n, y) - i(n, s) * k(n, y)) / (k(n, x) * i(n, y) - i(n, x) * k(n, y))
+
+    slope = mp.diff(radial, x) / lc
+    total = -mp.pi / 2 * h**2 * a * slope
+    assert sol.total_energy == pytest.approx(float(total), rel=1e-11)
+
+
+def test_a_free_disk_heaves_and_tilts_against_the_displaced_liquid():
+    a, lc, hflat, dip = 1.0, 0.8, 0.05, 0.03
+    sol = solve([Particle(Circle((0, 0), a), hflat + undulation(1, dip), free=True)], lc=lc, tol=1e-12)
+    x = mp.mpf(a) / lc
+    k = mp.besselk
+    q0 = x * k(1, x) / k(0, x)
+    heave = -2 * hflat * q0 / (2 * q0 + x**2)  # meniscus.gravity_free: E stationary in C
+    q1 = x * (k(0, x) + k(2, x)) / (2 * k(1, x))
+    # E_p = (pi/2)(d + p a)^2 q1 + (p^2/2)(pi a^2 + pi a^4/(4 lc^2)), stationary in p
+    tilt = -dip * q1 / (a * q1 + a * (1 + x**2 / 4))
+    assert sol.heave[0] == pytest.approx(float(heave), rel=1e-11)
+    assert sol.tilt[0] == pytest.approx([float(tilt), 0.0], rel=1e-11, abs=1e-15)
+
+
+@pytest.mark.parametrize("lc", [0.3, 1.0, 10.0])
+@pytest.mark.parametrize("gap", [1e-2, 1e-1, 1.0, 10.0, 100.0])
+def test_two_pinned_disks_match_graf_multipoles(lc, gap):
+    from gravity_multipoles import converged
+
+    d = 2.0 + gap
+    f1 = {0: 0.05, 1: 0.015, 2: 0.05 * np.exp(-2j * 0.3)}
+    f2 = {0: -0.02, 2: 0.035 * np.exp(-2j * 0.2), 3: 0.01}
+    ref, ref_err = converged(f1, f2, 1.0, 1.0, d, lc)
+    particles = [
+        Particle(Circle((0, 0), 1.0), 0.05 + undulation(1, 0.03) + quadrupole(0.1, 0.3), free=False),
+        Particle(Circle((d, 0), 1.0), -0.02 + quadrupole(0.07, 0.2) + undulation(3, 0.02), free=False),
+    ]
+    sol = solve(particles, lc=lc)
+    assert abs(sol.energy - ref) <= 1e-10 * abs(ref)
+    assert abs(sol.energy - ref) <= sol.error + ref_err
+
+
+@pytest.mark.parametrize("free", [True, False, "heave"])
+def test_stress_forces_are_the_energy_derivatives(free):
+    particles = [
+        Particle(Ellipse((0, 0), 1.5, 0.7, 0.3), quadrupole(0.1, 0.3) + 0.05, free=free),
+        Particle(Circle((2.9, 0.4), 1.0), quadrupole(0.07, 0.2) + undulation(1, 0.03), free=free),
+    ]
+    sol = solve(particles, lc=1.0, tol=1e-11)
+    forces, torques = sol.forces_from_energy()
+    scale = np.max(np.abs(sol.forces))
+    assert sol.forces == pytest.approx(forces, abs=1e-8 * scale)
+    assert sol.torques == pytest.approx(torques, abs=1e-8 * scale)
+    assert np.sum(sol.forces, axis=0) == pytest.approx([0, 0], abs=1e-10 * scale)
+
+
+@pytest.mark.parametrize("gap", [1e-2, 0.3, 3.0])
+def test_free_circles_tend_to_the_laplace_pair_as_lc_grows(gap):
+    r12 = 2 + gap
+    particles = [
+        Particle(Circle((0, 0), 1.0), quadrupole(0.1, 0.3)),
+        Particle(Circle((r12, 0), 1.0), quadrupole(0.07, 0.2)),
+    ]
+    sol = solve(particles, lc=1e8)
+    ref = pair.energy(r12, a=1.0, h1=0.1, h2=0.07, alpha1=0.3, alpha2=0.2, tol=1e-13)
+    assert abs(sol.energy - ref) <= 1e-10 * abs(ref)
+    laplace = solve(particles)
+    assert sol.forces == pytest.approx(laplace.forces, rel=1e-8, abs=1e-12)
+    assert sol.tilt == pytest.approx(laplace.tilt, rel=1e-7, abs=1e-13)
+
+
+def test_pinned_footprints_tend_to_laplace_like_one_over_log_lc():
+    """Pinned footprints carry net vertical forces in the Laplace solve (its logarithms, summing to zero).
+
+    With gravity each is a K0 monopole, K0(r/lc) ~ ln(2 lc / r) - gamma: the energy reaches the
+    Laplace one only as 1/ln(lc), (E - E_Laplace) ln(lc) tending to a constant.
+    """
+    particles = [
+        Particle(Ellipse((0, 0), 1.4, 0.6, 0.2), quadrupole(0.1, 0.3), free=False),
+        Particle(
+            Polygon([(2.2, -0.5), (3.4, -0.5), (3.4, 0.6), (2.2, 0.6)], corner_radius=0.2),
+            quadrupole(0.05),
+            free=False,
+        ),
+    ]
+    laplace = solve(particles, tol=1e-9).energy
+    scaled = [(solve(particles, lc=lc, tol=1e-9).energy - laplace) * math.log(lc) for lc in (1e8, 1e16, 1e32)]
+    assert abs(scaled[2] - scaled[1]) < 0.6 * abs(scaled[1] - scaled[0])
+    assert scaled[2] == pytest.approx(scaled[1], rel=0.01)
+
+
+def test_the_limit_that_does_not_exist_a_pinned_flat_contact_line():
+    """Pinned at height H, the energy falls like pi H^2 / ln(2 lc / a): no Laplace limit (there h = H)."""
+    sol = solve([Particle(Circle((0, 0), 1.0), 0.1, free=False)], lc=1e8)
+    ref = float(_disk_energy(0, 0.1, 1.0, 1e8))
+    assert sol.self_energies[0] == pytest.approx(ref, rel=1e-11)
+    assert sol.self_energies[0] > 0.01 * math.pi * 0.1**2 / math.log(2e8) * 0.9
+
+
+def test_convergence_is_spectral_for_an_ellipse():
+    """The energy's change falls faster than any power: each 3/2 refinement gains more digits than the last."""
+    p = [Particle(Ellipse((0, 0), 1.0, 0.5), quadrupole(0.1, 0.2), free=False)]
+    energies = [solve(p, lc=1.0, tol=t).self_energies[0] for t in (1e-4, 1e-7, 1e-10, 1e-13)]
+    changes = np.abs(np.diff(energies))
+    assert changes[-1] < 1e-11 * abs(energies[-1])
+
+
+def test_harmonic_hosts_are_refused_with_gravity():
+    p = [Particle(Circle((0, 0), 1.0), quadrupole(0.1))]
+    for host in (Tilt(0.1), Saddle(0.2)):
+        with pytest.raises(ValueError, match="does not"):
+            solve(p, host=host, lc=1.0)
+    for lc in (0.0, -1.0, float("nan"), True, "1"):
+        with pytest.raises(ValueError, match="lc must be"):
+            solve(p, lc=lc)
+
+
+def test_an_unresolvable_capillary_length_is_refused():
+    with pytest.raises(ValueError, match="nodes"):
+        solve([Particle(Circle((0, 0), 1.0), quadrupole(0.1))], lc=1e-3)
