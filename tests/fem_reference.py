@@ -6,7 +6,8 @@ given data.  Nothing here comes from :mod:`capsym.meniscus`: the geometry is bui
 exact description with gmsh's OpenCASCADE kernel (circles, ellipses, rectangles rounded by
 arcs; a polygon smoothed analytically at its corners is meshed along a spline through 2400
 of its points and every boundary node is then moved onto the exact level set by Newton's
-method), the mesh is gmsh's, and the Laplace problem is assembled and solved with scikit-fem.
+method), the mesh is gmsh's, and the Laplace problem (with gravity, ``lc``: the mass term
+h / lc^2 added) is assembled and solved with scikit-fem.
 
 Discretisation
 --------------
@@ -522,9 +523,15 @@ def _theta(hole: Hole, x, y):
 
 
 def solve(
-    holes: Sequence[Hole], *, dish: float = 6.0, size: float = 0.05, far: float = 8.0, corner: float = 0.3
+    holes: Sequence[Hole],
+    *,
+    dish: float = 6.0,
+    size: float = 0.05,
+    far: float = 8.0,
+    corner: float = 0.3,
+    lc: float = math.inf,
 ):
-    """Solve Laplace's equation in the dish with the holes' data pinned; see the module doc.
+    """Solve Laplace's equation (with gravity: (laplacian - 1/lc^2) h = 0) in the dish; see the module doc.
 
     Parameters
     ----------
@@ -535,11 +542,15 @@ def solve(
     size : float
         Element size on the contact lines; the far field has ``far * size``, tight arcs
         ``corner * size``.
+    lc : float
+        Capillary length: the bilinear form gains the mass term u v / lc^2, the energy is
+        (1/2) int (|grad h|^2 + h^2 / lc^2), and the stress T_ij gains -(1/2) delta_ij h^2 / lc^2
+        (still divergence free on solutions, so the domain form of the forces holds).
 
     Returns
     -------
     Solution
-        Energy (1/2) int |grad h|^2 (gamma = 1), forces (N, 2), torques (N,).
+        Energy (1/2) int (|grad h|^2 + h^2/lc^2) (gamma = 1), forces (N, 2), torques (N,).
     """
     import scipy.sparse.linalg
     import skfem
@@ -553,9 +564,11 @@ def solve(
     mesh, owners = _mesh(holes, dish, size, far, corner)
     basis = skfem.Basis(mesh, skfem.ElementTriP2(), intorder=6)
 
+    mass = 0.0 if math.isinf(lc) else 1.0 / lc**2
+
     @skfem.BilinearForm
     def laplace(u, v, _):
-        return dot(grad(u), grad(v))
+        return dot(grad(u), grad(v)) + mass * u * v
 
     K = skfem.asm(laplace, basis)
     u = np.zeros(basis.N)
@@ -582,11 +595,11 @@ def solve(
     gx, gy = w.grad
     x, y = basis.global_coordinates()
     dx = basis.dx
-    sq = gx * gx + gy * gy
+    sq = gx * gx + gy * gy + mass * w.value**2
     forces, torques = [], []
     for hole in holes:
         _, tx, ty = _theta(hole, x, y)
-        # (T grad theta)_j = d_j h (grad h . grad theta) - (1/2) |grad h|^2 d_j theta
+        # (T grad theta)_j = d_j h (grad h . grad theta) - (1/2) (|grad h|^2 + h^2/lc^2) d_j theta
         gt = gx * tx + gy * ty
         fx = gx * gt - 0.5 * sq * tx
         fy = gy * gt - 0.5 * sq * ty

@@ -332,3 +332,30 @@ def test_solver_constant_height_against_exact(centre):
     sol = m.solve([particle], container=m.Circle((0.0, 0.0), DISH), tol=1e-10)
     assert abs(sol.total_energy - energy) < 1e-9 * energy
     assert abs(sol.forces[0][0] - force) < 1e-8 * abs(force) + 1e-15
+
+
+# ---------------------------------------------------------------- with gravity
+
+
+@functools.cache
+def fe_gravity(name, lc):
+    return fr.convergence(fr.scene(name), fr.SIZES, dish=DISH, lc=lc)
+
+
+@needs_solver
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["rectangle", "tip"])
+def test_solver_with_gravity_against_fe_with_the_mass_term(name):
+    """(laplacian - 1/lc^2) h = 0 at lc = 1 (the particles' size): P2 with the mass term against the solver."""
+    from capsym import meniscus as m
+
+    lc = 1.0
+    study = fe_gravity(name, lc)
+    assert 3.5 < study.rate < 4.5, study.rate
+    sol = m.solve(solver_particles(name), container=m.Circle((0.0, 0.0), DISH), lc=lc, tol=1e-11)
+    de = abs(sol.total_energy - study.energy) / study.energy
+    assert de < 1e-7, f"{name}: {sol.total_energy!r} vs FE {study.energy!r} ({de:.1e})"
+    assert de <= 3 * study.error / study.energy + 1e-9  # within the FE's own error
+    scale = max(float(np.max(np.abs(study.forces))), float(np.max(np.abs(study.torques))), 1e-3)
+    assert np.max(np.abs(sol.forces - study.forces)) <= max(2 * study.force_error, 1e-7 * scale)
+    assert np.max(np.abs(sol.torques - study.torques)) <= max(2 * study.torque_error, 1e-7 * scale)
