@@ -218,3 +218,18 @@ def test_harmonic_hosts_are_refused_with_gravity():
 def test_an_unresolvable_capillary_length_is_refused():
     with pytest.raises(ValueError, match="nodes"):
         solve([Particle(Circle((0, 0), 1.0), quadrupole(0.1))], lc=1e-3)
+
+
+def test_the_gmres_path_gives_the_direct_answer(monkeypatch):
+    from capsym.meniscus import gravity
+
+    particles = [
+        Particle(Circle((0, 0), 1.0), quadrupole(0.1, 0.3)),
+        Particle(Ellipse((2.6, 0.3), 1.2, 0.5, 0.4), quadrupole(0.07) + 0.02, free=False),
+        Particle(Circle((0.4, 2.4), 0.8), undulation(3, 0.05), free="heave"),
+    ]
+    direct = solve(particles, lc=1.5, tol=1e-10)
+    monkeypatch.setattr(gravity, "DIRECT", 10)
+    iterative = solve(particles, lc=1.5, tol=1e-10)
+    assert iterative.energy == pytest.approx(direct.energy, rel=1e-11)
+    assert iterative.forces == pytest.approx(direct.forces, rel=1e-9, abs=1e-14)
