@@ -70,7 +70,7 @@ def _log_derivatives(top: int, x: float):
     return dk, di
 
 
-def interaction(f1, f2, a1, a2, d, lc, modes):
+def interaction(f1, f2, a1, a2, d, lc, modes, radial=False):
     """Interaction energy (gamma = 1) of two pinned disks with gravity, with ``modes`` per disk.
 
     ``f1``, ``f2``: dicts {m: complex coefficient} of the real data sum_m f_m e^{i m theta}
@@ -106,8 +106,41 @@ def interaction(f1, f2, a1, a2, d, lc, modes):
     dk2, di2 = _log_derivatives(M, lam * a2)
     b1 = lam * (da * dk1[np.abs(orders)] + (g1 @ (v2 + db)) * di1[np.abs(orders)])
     b2 = lam * (db * dk2[np.abs(orders)] + (g2 @ (v1 + da)) * di2[np.abs(orders)])
+    if radial:  # the total radial derivative's coefficients on disk 1 (orders -M..M)
+        return orders, b1 + lam * v1 * dk1[np.abs(orders)]
     e = -0.5 * 2 * np.pi * (a1 * np.real(np.vdot(v1, b1)) + a2 * np.real(np.vdot(v2, b2)))
     return float(e)
+
+
+def disk_near_post(data, a, Rm, d, lc, host, modes=64, samples=None):
+    """Interaction energy of a pinned disk (radius a, at the origin) beside a post (radius Rm at (d, 0)).
+
+    ``data(phi)`` is the disk's contact-line height, ``host(z) -> (value, gradient)`` the
+    decaying host (zero disturbance on the post).  The disturbance eta = h - host is the
+    two-disk multipole solution with data - host on the disk and 0 on the post; then
+    (gamma = 1) E = -(1/2) oint eta d_n eta - oint eta d_n H - (1/2) oint H d_n H - E_alone,
+    all on the disk's contact line (the boundary identity of the energy with the host,
+    as ``capsym.meniscus.solver`` states it), E_alone the disk's own K_n energy.
+    """
+    samples = samples or max(512, 4 * modes)
+    phi = 2 * np.pi * np.arange(samples) / samples
+    z = a * np.exp(1j * phi)
+    f = data(phi)
+    hv, hg = host(z)
+    dn_h = np.real(np.conj(np.exp(1j * phi)) * hg)
+    eta = f - hv
+    ce = np.fft.fft(eta) / samples
+    cf = np.fft.fft(f) / samples
+    f1 = {m: ce[m] for m in range(modes + 1)}
+    orders, d1 = interaction(f1, {}, a, Rm, d, lc, modes, radial=True)
+    dn_eta = np.real(sum(c * np.exp(1j * m * phi) for m, c in zip(orders, d1, strict=True)))
+    ds = a * 2 * np.pi / samples
+    total = np.sum(-0.5 * eta * dn_eta - eta * dn_h - 0.5 * hv * dn_h) * ds
+    dk, _ = _log_derivatives(modes, a / lc)
+    alone = 0.0
+    for m in range(-modes, modes + 1):
+        alone += -0.5 * 2 * np.pi * a * abs(cf[m]) ** 2 * dk[abs(m)] / lc
+    return float(total - alone)
 
 
 def converged(f1, f2, a1, a2, d, lc, tol=1e-14):

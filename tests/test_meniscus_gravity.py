@@ -11,6 +11,8 @@ the stress forces against finite differences of the energy.
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 import mpmath as mp
 import numpy as np
@@ -30,6 +32,7 @@ from capsym.meniscus import (
     undulation,
 )
 
+sys.path.insert(0, str(Path(__file__).parent))  # the multipole reference lives beside the tests
 mp.mp.dps = 30
 
 
@@ -233,3 +236,45 @@ def test_the_gmres_path_gives_the_direct_answer(monkeypatch):
     iterative = solve(particles, lc=1.5, tol=1e-10)
     assert iterative.energy == pytest.approx(direct.energy, rel=1e-11)
     assert iterative.forces == pytest.approx(direct.forces, rel=1e-9, abs=1e-14)
+
+
+@pytest.mark.parametrize("lc", [0.5, 2.0])
+@pytest.mark.parametrize("d", [1.52, 1.6, 2.0, 4.0])
+def test_a_disk_beside_a_post_matches_the_multipoles(lc, d):
+    """A pinned disk (a = 0.5) beside a post (Rm = 1, psi = 0.2) with its decaying K0 host."""
+    from gravity_multipoles import disk_near_post
+
+    from capsym.meniscus import Micropost
+
+    host = Micropost(1.0, 0.2).with_gravity(lc).moved((d, 0.0))
+    particle = Particle(Circle((0, 0), 0.5), quadrupole(0.05, 0.3) + undulation(1, 0.02), free=False)
+    sol = solve([particle], host=host, lc=lc, tol=1e-12)
+
+    def data(phi):
+        return 0.05 * np.cos(2 * (phi - 0.3)) + 0.02 * np.cos(phi)
+
+    def field(z):
+        return host.value(z), host.gradient(z)
+
+    modes, coarse = 64, disk_near_post(data, 0.5, 1.0, d, lc, field, modes=64)
+    while True:  # modes doubled until the expansion has converged
+        modes *= 2
+        fine = disk_near_post(data, 0.5, 1.0, d, lc, field, modes=modes)
+        if abs(fine - coarse) < 1e-14 * abs(fine) or modes >= 512:
+            break
+        coarse = fine
+    assert abs(fine - coarse) < 1e-13 * abs(fine)
+    assert sol.energy == pytest.approx(fine, rel=1e-11)
+    assert abs(sol.energy - fine) <= sol.error + abs(fine - coarse) + 1e-15 * abs(fine)
+
+
+def test_a_free_disk_beside_a_post_stress_is_the_energy_derivative():
+    from capsym.meniscus import Micropost
+
+    p = [Particle(Ellipse((2.6, 0.4), 0.6, 0.3, 0.5), quadrupole(0.05, 0.2), free=True)]
+    sol = solve(p, host=Micropost(1.0, 0.2), lc=1.5, tol=1e-11)
+    forces, torques = sol.forces_from_energy()
+    assert sol.forces == pytest.approx(forces, rel=1e-7, abs=1e-12)
+    assert sol.torques == pytest.approx(torques, rel=1e-7, abs=1e-12)
+    with pytest.raises(ValueError, match="Hm=0"):
+        solve(p, host=Micropost(1.0, 0.2, Hm=0.3), lc=1.5)

@@ -5,13 +5,14 @@ any unit L, gamma in energy / L^2, energies in that unit, forces in energy / L.
 """
 
 from capsym.meniscus.heights import Height, elliptic_quadrupole, fourier, quadrupole, samples, undulation
-from capsym.meniscus.hosts import Harmonic, Host, Micropost, Planar, Saddle, Tilt
+from capsym.meniscus.hosts import DecayingMicropost, Harmonic, Host, Micropost, Planar, Saddle, Tilt
 from capsym.meniscus.shapes import Circle, Curve, Ellipse, Polygon, Shape
 from capsym.meniscus.solver import Particle, Solution, solve
 
 __all__ = [
     "Circle",
     "Curve",
+    "DecayingMicropost",
     "Ellipse",
     "Harmonic",
     "Height",

@@ -26,6 +26,14 @@ mode phi in (1, x - x_c, y - y_c) the particle is free in,
 
 n into the liquid: the vertical force and the torques of the contact line balance the
 buoyancy of the displaced liquid (and the tilted footprint's area).
+
+Hosts: ``Planar`` and ``Micropost`` (made ``DecayingMicropost``, lc tan(psi) K0(L/lc) /
+K1(Rm/lc): result ``meniscus.gravity_post_host``); the harmonic hosts (Tilt, Saddle,
+Harmonic) solve Laplace's equation, not this one, and are refused.  Containers work (the
+interior limit D + 1/2 on them, no monopole).  Size: the operator is assembled (``DENSE``
+nodes at most; GMRES with the curves' own blocks as preconditioner beyond ``DIRECT``); the
+FMMLIB2D Helmholtz sums (``hfmm2dparttarg``) would need an imaginary wavenumber, which
+this path does not use.
 """
 
 from __future__ import annotations
@@ -36,7 +44,7 @@ import numpy as np
 from scipy import special
 
 from capsym.meniscus import helmholtz
-from capsym.meniscus.hosts import Planar
+from capsym.meniscus.hosts import DecayingMicropost, Micropost, Planar
 from capsym.meniscus.nodes import place
 from capsym.meniscus.shapes import Circle
 
@@ -51,13 +59,19 @@ _EULER = 0.5772156649015329
 
 
 def check_host(host, lc):
-    """Hosts that solve (laplacian - 1/lc^2) h = 0: Planar only (others raise, saying why)."""
+    """The host with gravity: Planar, or a Micropost made decaying (others raise, saying why)."""
     if isinstance(host, Planar):
-        return
+        return host
+    if isinstance(host, Micropost):
+        return host.with_gravity(lc)
+    if isinstance(host, DecayingMicropost):
+        if host.lc != lc:
+            raise ValueError(f"the host's capillary length {host.lc:g} is not the solve's lc={lc:g}")
+        return host
     raise ValueError(
         f"with a finite capillary length lc={lc:g} the host must solve (laplacian - 1/lc^2) h = 0: "
         f"{type(host).__name__} is a harmonic (Laplace) field and does not; use Planar() "
-        "(or lc=math.inf)"
+        "or Micropost (or lc=math.inf)"
     )
 
 

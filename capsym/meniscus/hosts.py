@@ -15,6 +15,10 @@ principle and the pair energy all confirm (see the errata of the curved-interfac
 - ``Micropost(Rm, psi, Hm, centre)``: the logarithmic host around a circular post of radius
   Rm, h = Hm - Rm tan(psi) ln(L / Rm), pinned at Hm on the post (the post is a boundary of
   the interface, where the disturbance vanishes); give the ring as the ``container``.
+  With gravity (``solve(lc=...)``) it becomes ``DecayingMicropost``: lc tan(psi) K0(L/lc) /
+  K1(Rm/lc), the same slope at the post, decaying (Hm must then be 0: the post's height is
+  set by psi).  The other hosts are harmonic fields, not solutions of
+  (laplacian - 1/lc^2) h = 0, and are refused with gravity.
 
 Units: lengths in any unit L (heights too); dc0 in 1/L; angles in radians.
 """
@@ -28,7 +32,7 @@ import numpy as np
 
 from capsym.meniscus.shapes import Circle, _point, _real
 
-__all__ = ["Harmonic", "Host", "Micropost", "Planar", "Saddle", "Tilt"]
+__all__ = ["DecayingMicropost", "Harmonic", "Host", "Micropost", "Planar", "Saddle", "Tilt"]
 
 
 class Host:
@@ -160,3 +164,52 @@ class Micropost(Host):
             + complex(*shift)
         )
         return Micropost(self.Rm, self.psi, self.Hm, (centre.real, centre.imag))
+
+    def with_gravity(self, lc: float) -> DecayingMicropost:
+        """The same post with gravity: the decaying host of result ``meniscus.gravity_post_host``."""
+        if self.Hm != 0.0:
+            raise ValueError(
+                f"with gravity (lc={lc:g}) the post's height is set by psi, lc tan(psi) K0(Rm/lc) / K1(Rm/lc) "
+                f"(a constant does not solve (laplacian - 1/lc^2) h = 0): give Hm=0, not {self.Hm!r}"
+            )
+        return DecayingMicropost(self.Rm, self.psi, lc, self.centre)
+
+
+@dataclass(frozen=True)
+class DecayingMicropost(Host):
+    """The host around a post with gravity on an unbounded interface: lc tan(psi) K0(L/lc) / K1(Rm/lc).
+
+    Slope -tan(psi) at the post's edge L = Rm, decaying on the capillary length; as
+    lc -> infinity it is the logarithmic host plus the constant Rm tan(psi) (ln(2 lc/Rm) - gamma_E)
+    (result ``meniscus.gravity_post_host``).  Made by ``Micropost.with_gravity`` (``solve`` does it).
+    """
+
+    Rm: float
+    psi: float
+    lc: float
+    centre: np.ndarray = field(default=(0.0, 0.0))
+
+    @property
+    def walls(self):
+        return (Circle(self.centre, self.Rm),)
+
+    def _scale(self, L):
+        from scipy import special
+
+        x, xm = L / self.lc, self.Rm / self.lc
+        return special, x, np.exp(xm - x) * self.lc * math.tan(self.psi) / special.k1e(xm)
+
+    def value(self, z):
+        L = np.abs(np.asarray(z) - complex(*self.centre))
+        special, x, s = self._scale(L)
+        return special.k0e(x) * s
+
+    def gradient(self, z):
+        w = np.asarray(z) - complex(*self.centre)
+        L = np.abs(w)
+        special, x, s = self._scale(L)
+        return -special.k1e(x) * s / self.lc * w / L
+
+    def moved(self, shift=(0.0, 0.0), rotation=0.0, about=(0.0, 0.0)):
+        m = Micropost(self.Rm, self.psi, 0.0, self.centre).moved(shift, rotation, about)
+        return DecayingMicropost(self.Rm, self.psi, self.lc, m.centre)

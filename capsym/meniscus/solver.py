@@ -799,7 +799,7 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
         raise ValueError(f"lc must be a capillary length > 0 (math.inf: no gravity); got {lc!r}")
     finite = math.isfinite(lc)
     if finite:
-        gravity.check_host(host, lc)
+        host = gravity.check_host(host, lc)
     curves = _curves(particles, host, container)
     base, bumps = _plan(curves, tol)
     if finite:

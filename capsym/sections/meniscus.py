@@ -13,6 +13,20 @@ the paper's special solutions, each checked here so that a change to one fails t
   free on a harmonic height, so its contact-line integral is the force on the particle.
 - ``meniscus.energy_identity``: (1/2)|grad h|^2 is a divergence on a harmonic height, so the
   energy is a contact-line integral.
+
+With gravity, (laplacian - 1/lc^2) h = 0 (``capsym.meniscus.gravity``):
+
+- ``meniscus.gravity_energy_identity``: |grad h|^2 + h^2/lc^2 = div(h grad h) on a solution, so
+  the energy (gamma/2) int (|grad h|^2 + h^2/lc^2) is again -(gamma/2) oint h dh/dn ds.
+- ``meniscus.gravity_stress_divergence``: the stress h_i h_j - (1/2) delta_ij (|grad h|^2 +
+  h^2/lc^2) is divergence free on a solution: the contact-line force.
+- ``meniscus.gravity_disk``: the pinned disk's mode H K_n(r/lc)/K_n(a/lc) cos n phi and its
+  energy (pi/2)(1 + delta_n0) H^2 x (K_(n-1)(x) + K_(n+1)(x)) / (2 K_n(x)), x = a/lc, n = 0..4.
+- ``meniscus.gravity_free``: the footprint counted as interface at the particle's rigid plane
+  (projected area and displaced liquid); a free disk's heave and tilt then balance the contact
+  line's vertical force and torque against them: oint phi dh/dn ds = <rho, phi>.
+- ``meniscus.gravity_post_host``: the decaying host lc tan(psi) K0(L/lc)/K1(Rm/lc) around a post
+  and its limit, the logarithmic host plus Rm tan(psi)(ln(2 lc/Rm) - gamma_E).
 """
 
 from functools import partial
@@ -362,6 +376,50 @@ def gravity_free(d: Derivation):
             "(gamma/2) int_fp (|p|^2 + rho^2/lc^2) dA; in general oint phi dh/dn ds = <rho, phi> for "
             "phi = 1, x - x_c, y - y_c with <u, v> = int_fp (grad u . grad v + u v / lc^2) dA",
             "shown on a disk",
+        ),
+        verdict=Verdict.NOT_PRINTED,
+    )
+
+
+@_meniscus(
+    "meniscus.gravity_post_host",
+    title="The decaying host around a post with gravity, and its logarithmic limit",
+)
+def gravity_post_host(d: Derivation):
+    psi_ = sp.Symbol("psi", real=True)
+    rm, big_l, eps = sp.symbols("R_m L epsilon", positive=True)
+    host = LC * sp.tan(psi_) * sp.besselk(0, big_l / LC) / sp.besselk(1, rm / LC)
+    d.step(
+        sp.diff(host, big_l, 2) + sp.diff(host, big_l) / big_l - host / LC**2,
+        0,
+        rule="K0(L/lc) solves the radial modified Bessel equation: (laplacian - 1/lc^2) h = 0",
+    )
+    d.step(
+        sp.Subs(sp.Derivative(host, big_l), big_l, rm),
+        -sp.tan(psi_),
+        rule="K0' = -K1: the slope at the post's edge L = Rm is -tan(psi), as the logarithmic host's",
+    )
+    # lc = 1/eps -> infinity: K0(eps L) / K1(eps Rm) / eps -> Rm (ln(2/(eps L)) - gamma_E)
+    limit = d.step(
+        host.subs(LC, 1 / eps),
+        rm * sp.tan(psi_) * (sp.log(2 / (eps * rm)) - sp.EulerGamma) - rm * sp.tan(psi_) * sp.log(big_l / rm),
+        rule="lc = 1/epsilon -> infinity: the logarithmic host plus the constant Rm tan(psi) (ln(2 lc/Rm) - gamma_E)",
+        by=Check.SERIES,
+        order=(eps, 1),
+    )
+    return d.result(
+        host.subs(LC, 1 / eps),
+        limit,
+        symbols=(
+            Symbol(rm, "post radius", "m"),
+            Symbol(psi_, "slope angle at the post's edge", "rad"),
+            Symbol(big_l, "distance from the post's centre", "m"),
+            Symbol(eps, "1 / lc, inverse capillary length", "1/m"),
+        ),
+        conditions=(
+            "the host h = lc tan(psi) K0(L/lc) / K1(Rm/lc) on an unbounded interface (h -> 0 far away), "
+            "to O(epsilon) as lc = 1/epsilon -> infinity; the post's height lc tan(psi) K0(Rm/lc)/K1(Rm/lc) "
+            "is set by psi",
         ),
         verdict=Verdict.NOT_PRINTED,
     )
