@@ -219,7 +219,7 @@ def test_harmonic_hosts_are_refused_with_gravity():
 
 
 def test_an_unresolvable_capillary_length_is_refused():
-    with pytest.raises(ValueError, match="nodes"):
+    with pytest.raises(ValueError, match=r"particle 0 needs .* nodes"):
         solve([Particle(Circle((0, 0), 1.0), quadrupole(0.1))], lc=1e-3)
 
 
@@ -278,3 +278,21 @@ def test_a_free_disk_beside_a_post_stress_is_the_energy_derivative():
     assert sol.torques == pytest.approx(torques, rel=1e-7, abs=1e-12)
     with pytest.raises(ValueError, match="Hm=0"):
         solve(p, host=Micropost(1.0, 0.2, Hm=0.3), lc=1.5)
+
+
+def test_the_fast_multipole_path_gives_the_assembled_answer(monkeypatch):
+    from capsym.meniscus import gravity
+
+    particles = [
+        Particle(Circle((0, 0), 1.0), quadrupole(0.1, 0.3)),
+        Particle(Ellipse((2.6, 0.3), 1.2, 0.5, 0.4), quadrupole(0.07) + 0.02, free=False),
+        Particle(Circle((0.4, 2.4), 0.8), undulation(3, 0.05), free="heave"),
+    ]
+    for lc in (0.7, 1e6):
+        assembled = solve(particles, lc=lc, tol=1e-10)
+        with monkeypatch.context() as patch:
+            patch.setattr(gravity, "DENSE", 10)
+            fast = solve(particles, lc=lc, tol=1e-10)
+        assert fast.energy == pytest.approx(assembled.energy, rel=1e-10)
+        assert fast.forces == pytest.approx(assembled.forces, rel=1e-8, abs=1e-13)
+        assert fast.heave == pytest.approx(assembled.heave, rel=1e-9, abs=1e-13)

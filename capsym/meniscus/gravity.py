@@ -48,12 +48,16 @@ from capsym.meniscus.hosts import DecayingMicropost, Micropost, Planar
 from capsym.meniscus.nodes import place
 from capsym.meniscus.shapes import Circle
 
-__all__ = ["DENSE", "check_host", "difference", "monopole", "resolve", "solve_once"]
+__all__ = ["DENSE", "PER_CURVE", "check_host", "difference", "monopole", "resolve", "solve_once"]
 
 #: nodes up to which the gravity operator is assembled; beyond there is no fast path
 DENSE = 6000
 #: nodes up to which the system is solved by LU, beyond by GMRES
 DIRECT = 2500
+#: nodes per curve up to which its self blocks (dense, several n^2 arrays) are assembled
+PER_CURVE = 4000
+#: relative precision of the Helmholtz multipole sums at iprec = 4 (measured 1e-13 at lc = 1e8)
+FMM_PRECISION = 1e-12
 _EPS = np.finfo(float).eps
 _EULER = 0.5772156649015329
 
@@ -207,15 +211,21 @@ def solve_once(host, container, curves, base, bumps, scale, gamma, lc, max_nodes
         c.nodes = place(c.shape, n, bb, scale)
     sizes = [c.nodes.n for c in curves]
     total = sum(sizes)
-    if total > min(DENSE, max_nodes):
+    worst = int(np.argmax(sizes))
+    if sizes[worst] > PER_CURVE:
+        c = curves[worst]
+        name = f"particle {c.index}" if c.kind == "particle" else f"{c.kind} {c.index}"
         raise ValueError(
-            f"with gravity the solve needs {total} nodes, above the {DENSE} of the assembled "
-            "operator (no fast multipole path for the modified-Helmholtz kernel here): loosen tol, "
-            "or use fewer or further-apart particles"
+            f"{name} needs {sizes[worst]} nodes (spacing at most lc / beta along it, lc={lc:g}), above the "
+            f"{PER_CURVE} nodes per curve whose self blocks are assembled: loosen tol, or raise lc"
+        )
+    if total > max_nodes:
+        raise ValueError(
+            f"the solve needs {total} nodes, above the budget of {max_nodes} (loosen tol, or use fewer "
+            "or further-apart particles; with gravity the node spacing is at most lc / beta)"
         )
     start = np.concatenate([[0], np.cumsum(sizes)])
     blocks = [_Blocks(c, lc) for c in curves]
-    mat, z_all = _assemble(curves, blocks, start, lc)
 
     iso = {}
     for k, c in enumerate(curves):
@@ -226,53 +236,15 @@ def solve_once(host, container, curves, base, bumps, scale, gamma, lc, max_nodes
         f = data + sum((r * phi for r, (phi, _) in zip(rigid, _modes(c), strict=True)), np.zeros(c.nodes.n))
         iso[k] = {"sigma": sigma, "coef": coef, "rigid": rigid, "f": f, "data": data}
 
-    # the rest: data -(neighbours' isolated fields) - host on particles, -(all isolated) on walls
-    sig_all = np.concatenate(
-        [iso[k]["sigma"] if k in iso else np.zeros(c.nodes.n) for k, c in enumerate(curves)]
-    )
-    rhs = np.zeros(total)
-    for i, ci in enumerate(curves):
-        rows = slice(int(start[i]), int(start[i + 1]))
-        for k in iso:
-            if k == i:
-                continue
-            cols = slice(int(start[k]), int(start[k + 1]))
-            rhs[rows] -= mat[rows, cols] @ sig_all[cols]
-            rhs[rows] -= iso[k]["coef"] * monopole(ci.nodes.z, curves[k].centre, lc, curves[k].shape.size)[0]
-        if ci.kind == "particle":
-            rhs[rows] -= host.value(ci.nodes.z)
-
     # unknowns: tau, then per exterior curve its monopole, then per particle its free modes
     exterior = [k for k, c in enumerate(curves) if c.kind != "container"]
     free = [(k, i) for k in exterior for i in range(len(_modes(curves[k])))]
-    m = len(exterior) + len(free)
-    a = np.zeros((total + m, total + m))
-    b = np.zeros(total + m)
-    a[:total, :total] = mat
-    b[:total] = rhs
-    for col, k in enumerate(exterior):
-        g, _ = monopole(z_all, curves[k].centre, lc, curves[k].shape.size)
-        a[:total, total + col] = g
-        rows = slice(int(start[k]), int(start[k + 1]))
-        a[total + col, rows] = 1.0 / curves[k].nodes.n
     grams = {k: _gram(curves[k], lc) for k in exterior}
-    for r, (k, i) in enumerate(free):
-        c, bk = curves[k], blocks[k]
-        rows = slice(int(start[k]), int(start[k + 1]))
-        modes = _modes(c)
-        phi = modes[i][0]
-        a[rows, total + len(exterior) + r] = -phi
-        row = (phi * c.nodes.ds) @ bk.dtn
-        rr = total + len(exterior) + r
-        a[rr, rows] = row
-        a[rr, total + exterior.index(k)] = np.sum(phi * bk.dn_g * c.nodes.ds) - row @ bk.g
-        for r2, (k2, j) in enumerate(free):
-            if k2 == k:
-                a[rr, total + len(exterior) + r2] = row @ modes[j][0] - grams[k][i, j]
-        hv = host.value(c.nodes.z)
-        dn_host = np.real(np.conj(c.nodes.normal) * host.gradient(c.nodes.z))
-        b[rr] = row @ hv - np.sum(phi * dn_host * c.nodes.ds)
-    x = _linear_solve(a, b, curves, start, blocks, total)
+    local = _LocalRows(curves, blocks, start, exterior, free, grams, host, lc)
+    if total <= DENSE:
+        x = _dense_solve(curves, blocks, start, iso, host, lc, local)
+    else:
+        x = _fast_solve(curves, blocks, start, iso, host, lc, local)
     tau = x[:total]
     coefs = dict(zip(exterior, x[total : total + len(exterior)], strict=True))
     drigid = {}
@@ -286,7 +258,235 @@ def solve_once(host, container, curves, base, bumps, scale, gamma, lc, max_nodes
     diam = max(2 * c.shape.size for c in curves)
     # the self blocks' log split cancels up to I0(diameter / lc) against K0 (``helmholtz``)
     state["rounding"] *= helmholtz.rounding_floor(diam, lc) / _EPS
+    if total > DENSE:  # the multipole sums' precision, relative to the particles' own fields
+        state["rounding"] += FMM_PRECISION * float(np.sum(np.abs(state["self_energies"])))
     return state
+
+
+class _LocalRows:
+    """The augmented system's parts local to one curve: monopole rows, free-mode columns and rows."""
+
+    def __init__(self, curves, blocks, start, exterior, free, grams, host, lc):
+        self.exterior, self.free, self.total = exterior, free, int(start[-1])
+        self.m = len(exterior) + len(free)
+        self.rows_of = [slice(int(start[k]), int(start[k + 1])) for k in range(len(curves))]
+        self.entries = []  # per free row: (curve, phi, dtn row, monopole coefficient, {column: value}, rhs)
+        for k, i in free:
+            c, bk = curves[k], blocks[k]
+            modes = _modes(c)
+            phi = modes[i][0]
+            row = (phi * c.nodes.ds) @ bk.dtn
+            own = {r2: row @ modes[j][0] - grams[k][i, j] for r2, (k2, j) in enumerate(free) if k2 == k}
+            hv = host.value(c.nodes.z)
+            dn_host = np.real(np.conj(c.nodes.normal) * host.gradient(c.nodes.z))
+            mono = np.sum(phi * bk.dn_g * c.nodes.ds) - row @ bk.g
+            self.entries.append((k, phi, row, mono, own, row @ hv - np.sum(phi * dn_host * c.nodes.ds)))
+
+    def rhs(self):
+        return np.array([0.0] * len(self.exterior) + [e[5] for e in self.entries])
+
+
+def _dense_solve(curves, blocks, start, iso, host, lc, local):
+    total, ext, m = local.total, local.exterior, local.m
+    mat, z_all = _assemble(curves, blocks, start, lc)
+    sig_all = np.concatenate(
+        [iso[k]["sigma"] if k in iso else np.zeros(c.nodes.n) for k, c in enumerate(curves)]
+    )
+    rhs = np.zeros(total)
+    for i, ci in enumerate(curves):
+        rows = local.rows_of[i]
+        for k in iso:
+            if k == i:
+                continue
+            cols = local.rows_of[k]
+            rhs[rows] -= mat[rows, cols] @ sig_all[cols]
+            rhs[rows] -= iso[k]["coef"] * monopole(ci.nodes.z, curves[k].centre, lc, curves[k].shape.size)[0]
+        if ci.kind == "particle":
+            rhs[rows] -= host.value(ci.nodes.z)
+    a = np.zeros((total + m, total + m))
+    b = np.concatenate([rhs, local.rhs()])
+    a[:total, :total] = mat
+    for col, k in enumerate(ext):
+        a[:total, total + col] = monopole(z_all, curves[k].centre, lc, curves[k].shape.size)[0]
+        a[total + col, local.rows_of[k]] = 1.0 / curves[k].nodes.n
+    for r, (k, phi, row, mono, own, _) in enumerate(local.entries):
+        rows, rr = local.rows_of[k], total + len(ext) + r
+        a[rows, total + len(ext) + r] = -phi
+        a[rr, rows] = row
+        a[rr, total + ext.index(k)] = mono
+        for r2, value in own.items():
+            a[rr, total + len(ext) + r2] = value
+    return _linear_solve(a, b, curves, start, blocks, total)
+
+
+class _Fast:
+    """The double layers and monopoles of every curve at every node, by FMMLIB2D's Helmholtz FMM.
+
+    With the wavenumber k = i / lc, ``hfmm2dparttarg`` sums K0(r/lc) / (2 pi) per unit charge
+    ((i/4) H0(i r/lc)) and (v . grad_source) of it per unit dipole (measured: 1e-13 of the
+    largest sum at lc = 1e8, 1e-15 at lc = 1, at iprec = 4); the plain trapezoidal sums over a
+    curve's own nodes are then replaced by its self block, exactly as the Laplace operator does.
+    """
+
+    def __init__(self, curves, blocks, start, lc):
+        self.curves, self.blocks, self.lc = curves, blocks, lc
+        self.rows = [slice(int(start[k]), int(start[k + 1])) for k in range(len(curves))]
+        z = np.concatenate([c.nodes.z for c in curves])
+        self.n = z.size
+        self.exterior = [k for k, c in enumerate(curves) if c.kind != "container"]
+        centres = np.array([curves[k].centre for k in self.exterior], dtype=complex)
+        pts = np.concatenate([z, centres])
+        self.sources = np.ascontiguousarray(np.vstack([pts.real, pts.imag]))
+        normal = np.concatenate([c.nodes.normal for c in curves])
+        self.dipvec = np.ascontiguousarray(
+            np.vstack(
+                [
+                    np.concatenate([normal.real, np.zeros(centres.size)]),
+                    np.concatenate([normal.imag, np.zeros(centres.size)]),
+                ]
+            )
+        )
+        self.ds = np.concatenate([c.nodes.ds for c in curves])
+        # each monopole's charge per unit coefficient: 2 pi / K0(size / lc)
+        sizes = np.array([curves[k].shape.size for k in self.exterior]) / lc
+        if np.any(sizes > 700):
+            raise ValueError(
+                f"a footprint is over 700 capillary lengths across (lc={lc:g}): not solvable here"
+            )
+        self.charge_scale = 2 * np.pi * np.exp(sizes) / special.k0e(sizes)
+        # the plain rule over each curve's own nodes (zero diagonal), to be replaced by its self block
+        self.own = [_plain_self(c.nodes, lc) for c in curves]
+
+    def _sums(self, density, coefs):
+        import pyfmmlib
+
+        n, m = self.n, len(self.exterior)
+        dip = np.concatenate([-density * self.ds, np.zeros(m)]).astype(complex)
+        charge = np.concatenate([np.zeros(n), coefs * self.charge_scale]).astype(complex)
+        out = pyfmmlib.hfmm2dparttarg(
+            4,
+            1j / self.lc,
+            self.sources,
+            1,
+            charge,
+            1,
+            dip,
+            self.dipvec,
+            1,
+            0,
+            0,
+            1,
+            np.zeros((2, 1)),
+            0,
+            np.zeros(1, complex),
+            0,
+            np.zeros((2, 1), complex),
+            0,
+            np.zeros((3, 1), complex),
+        )
+        if out[0] != 0:
+            raise RuntimeError(f"the fast multipole sum failed (pyfmmlib ier={out[0]})")
+        return np.real(out[1][:n])
+
+    def apply(self, tau, coefs):
+        """The double layers' limits plus the monopoles, at every node."""
+        out = self._sums(tau, coefs)
+        for k, rows in enumerate(self.rows):
+            out[rows] += self.blocks[k].limit @ tau[rows] - self.own[k] @ tau[rows]
+        return out
+
+    def neighbours(self, sigma, coefs):
+        """At each node, the fields of the other curves only (double layers and monopoles)."""
+        out = self._sums(sigma, coefs)
+        for k, rows in enumerate(self.rows):
+            out[rows] -= self.own[k] @ sigma[rows]
+            if k in self.exterior:
+                out[rows] -= coefs[self.exterior.index(k)] * self.blocks[k].g
+        return out
+
+
+def _plain_self(nodes, lc):
+    """The plain trapezoidal double layer of a curve at its own nodes, diagonal zero."""
+    n = nodes.n
+    diff = nodes.z[None, :] - nodes.z[:, None]
+    r = np.abs(diff)
+    np.fill_diagonal(r, 1.0)
+    ndot = np.real(np.conj(nodes.normal)[None, :] * diff) / r
+    k = _k1(r / lc) / lc * ndot * (nodes.ds / (2 * np.pi))[None, :]
+    k[np.diag_indices(n)] = 0.0
+    return k
+
+
+def _fast_solve(curves, blocks, start, iso, host, lc, local):
+    from scipy.linalg import lu_factor, lu_solve
+    from scipy.sparse.linalg import LinearOperator, gmres
+
+    fast = _Fast(curves, blocks, start, lc)
+    total, ext = local.total, local.exterior
+    n_ext = len(ext)
+    sig_all = np.concatenate(
+        [iso[k]["sigma"] if k in iso else np.zeros(c.nodes.n) for k, c in enumerate(curves)]
+    )
+    iso_coefs = np.array([iso[k]["coef"] if k in iso else 0.0 for k in ext])
+    rhs = -fast.neighbours(sig_all, iso_coefs)
+    for i, ci in enumerate(curves):
+        if ci.kind == "particle":
+            rhs[local.rows_of[i]] -= host.value(ci.nodes.z)
+    b = np.concatenate([rhs, local.rhs()])
+
+    def matvec(x):
+        tau, coefs, rigid = x[:total], x[total : total + n_ext], x[total + n_ext :]
+        y = np.empty_like(x)
+        y[:total] = fast.apply(tau, coefs)
+        for col, k in enumerate(ext):
+            y[total + col] = np.mean(tau[local.rows_of[k]])
+        for r, (k, phi, row, mono, own, _) in enumerate(local.entries):
+            y[local.rows_of[k]] -= phi * rigid[r]
+            y[total + n_ext + r] = (
+                row @ tau[local.rows_of[k]]
+                + mono * coefs[ext.index(k)]
+                + sum(value * rigid[r2] for r2, value in own.items())
+            )
+        return y
+
+    # block-diagonal preconditioner: each curve's own augmented system (its isolated problem)
+    pre = []
+    for k, c in enumerate(curves):
+        rows = local.rows_of[k]
+        nk = c.nodes.n
+        cols = [total + ext.index(k)] if k in ext else []
+        frees = [r for r, e in enumerate(local.entries) if e[0] == k]
+        cols += [total + n_ext + r for r in frees]
+        a = np.zeros((nk + len(cols), nk + len(cols)))
+        a[:nk, :nk] = blocks[k].limit
+        if k in ext:
+            a[:nk, nk] = blocks[k].g
+            a[nk, :nk] = 1.0 / nk
+        for j, r in enumerate(frees):
+            _, phi, row, mono, own, _ = local.entries[r]
+            a[:nk, nk + 1 + j] = -phi
+            a[nk + 1 + j, :nk] = row
+            a[nk + 1 + j, nk] = mono
+            for j2, r2 in enumerate(frees):
+                a[nk + 1 + j, nk + 1 + j2] = own.get(r2, 0.0)
+        pre.append((rows, np.array(cols, dtype=int), lu_factor(a)))
+
+    def precondition(y):
+        x = y.copy()
+        for rows, cols, lu in pre:
+            sol = lu_solve(lu, np.concatenate([y[rows], y[cols]]))
+            x[rows] = sol[: rows.stop - rows.start]
+            x[cols] = sol[rows.stop - rows.start :]
+        return x
+
+    size = b.size
+    op = LinearOperator((size, size), matvec=matvec, dtype=float)
+    m = LinearOperator((size, size), matvec=precondition, dtype=float)
+    x, info = gmres(op, b, M=m, rtol=1e-14, atol=0.0, restart=100, maxiter=3)
+    residual = np.linalg.norm(matvec(x) - b) / np.linalg.norm(b)
+    if info != 0 and residual > 1e-10:
+        raise RuntimeError(f"GMRES did not converge (relative residual {residual:.1e})")
+    return x
 
 
 def _linear_solve(a, b, curves, start, blocks, total):
