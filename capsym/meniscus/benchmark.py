@@ -8,7 +8,7 @@ quadrupole orientations, gaps down to 0.1 radius, at ``tol=1e-8``, on this machi
 and CPU seconds (CPU time is what another load on the machine does not inflate).
 With gravity (lc finite): a disk given as a warped ``Curve`` (the general Kress quadrature)
 against its closed form, an ellipse and two close disks self-converged, at a/lc = 0.1 and
-1; times for crowds at lc = 1 up to the assembled operator's 6,000 nodes.
+1; times for crowds at lc = 1 up to N = 100 (the FMM beyond 6,000 nodes).
 """
 
 from __future__ import annotations
@@ -184,7 +184,7 @@ def meniscus_table(points: int = 0, sizes=(2, 10, 30, 100, 300, 1000)) -> str:
         rows,
     )
     grav = _table(["case (gravity)", "nodes per particle", "relative error of the energy"], _gravity_rows())
-    gsizes = tuple(n for n in sizes if n <= 30) + ((60,) if max(sizes) >= 60 else ())
+    gsizes = tuple(n for n in sizes if n <= 100)
     grows, gslope = _timing_rows(gsizes, lc=1.0)
     gtiming = _table(
         [
@@ -199,6 +199,6 @@ def meniscus_table(points: int = 0, sizes=(2, 10, 30, 100, 300, 1000)) -> str:
     )
     return (
         f"{conv}\n\n{timing}\n\nCPU time ~ N^{slope:.2f} from N = 30 on\n\n{grav}\n\n{gtiming}\n\n"
-        f"CPU time ~ N^{gslope:.2f} from N = 30 on; with gravity the operator is assembled "
-        "(no fast multipole path): at most 6,000 nodes"
+        f"CPU time ~ N^{gslope:.2f} from N = 30 on (with gravity: assembled up to 6,000 nodes, "
+        "FMMLIB2D's Helmholtz FMM at wavenumber i/lc beyond)"
     )
