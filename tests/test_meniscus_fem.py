@@ -16,8 +16,8 @@ The FE reference (tests/fem_reference.py: gmsh meshes, scikit-fem P2 elements on
 triangles, energy extrapolated over four meshes) and, for the circles, a multipole
 expansion (tests/dish_multipoles.py) share no code with the solver or each other.  The
 solver's total energy, forces, torques and interaction energies in the dish must agree with
-them to 1e-5 or better (to 1e-9 against the multipoles), and its heights away from the
-contact lines to 1e-7; near a contact line its heights are known to be off (strict xfail).
+them to 1e-5 or better (to 1e-9 against the multipoles), and its heights to 1e-7, away
+from the contact lines and down to 1.002 times an ellipse's size.
 """
 
 from __future__ import annotations
@@ -279,17 +279,11 @@ def test_solver_heights_against_fe():
 
 @needs_solver
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="near a contact line the solver and FE heights differ by up to 8e-6 on heights ~0.04 "
-    "(gauge 1.002; it was 1e-3 before the solver refined its quadrature near its curves); the "
-    "solver's heights meet its own boundary data and normal derivative to O(distance^2) "
-    "(tests/test_meniscus.py), the FE changes by 2.5e-6 between its two finest meshes there: "
-    "which side holds the rest is not settled",
-)
 def test_solver_heights_near_the_contact_line():
+    """Down to 1.002 times the ellipses' size (the barycentric Cauchy formula; the plain
+    subtracted sums were off by 8e-6 there, against the FE's own change of 8e-7)."""
     diff, fe_change = height_differences(near=True)
-    assert np.max(diff - 3 * fe_change) < 1e-6, np.max(diff)
+    assert np.max(diff - 3 * fe_change) < 1e-7, np.max(diff)
 
 
 def eccentric_disk(d, a, h0, R):
