@@ -200,12 +200,20 @@ def test_the_limit_that_does_not_exist_a_pinned_flat_contact_line():
     assert sol.self_energies[0] > 0.01 * math.pi * 0.1**2 / math.log(2e8) * 0.9
 
 
-def test_convergence_is_spectral_for_an_ellipse():
-    """The energy's change falls faster than any power: each 3/2 refinement gains more digits than the last."""
+@pytest.mark.parametrize("a_over_lc", [0.1, 1.0])
+def test_convergence_is_spectral_for_an_ellipse(a_over_lc):
+    """Nodes against error (``capsym bench meniscus``): each 16 more nodes gain >= 2.5 digits."""
+    from capsym.meniscus.benchmark import _at_scale
+
     p = [Particle(Ellipse((0, 0), 1.0, 0.5), quadrupole(0.1, 0.2), free=False)]
-    energies = [solve(p, lc=1.0, tol=t).self_energies[0] for t in (1e-4, 1e-7, 1e-10, 1e-13)]
-    changes = np.abs(np.diff(energies))
-    assert changes[-1] < 1e-11 * abs(energies[-1])
+    lc = 1.0 / a_over_lc
+    reference = _at_scale(p, 2.25, lc=lc, energy="self")[0]
+    rows = [_at_scale(p, s, lc=lc, energy="self") for s in (0.25, 0.5, 0.75)]
+    errors = [abs(e - reference) / abs(reference) for e, _ in rows]
+    nodes = [n for _, n in rows]
+    assert nodes == sorted(nodes) and nodes[-1] - nodes[0] <= 40
+    assert errors[0] > 300 * errors[1] > 300**2 * errors[2]  # geometric, not algebraic
+    assert errors[2] < 1e-8
 
 
 def test_harmonic_hosts_are_refused_with_gravity():
