@@ -46,7 +46,17 @@ _EULER = 0.5772156649015329
 
 
 def kress_weights(n: int) -> np.ndarray:
-    """R_{|i - j|}: the product weights of ln(4 sin^2((t_i - t_j)/2)), a circulant (n, n)."""
+    """R_{|i - j|}: the product weights of ln(4 sin^2((t_i - t_j)/2)), a circulant (n, n).
+
+    Examples
+    --------
+    The rule integrates ln(4 sin^2((t - s)/2)) cos(s) exactly: -2 pi cos(t).
+
+    >>> import numpy as np
+    >>> t = 2 * np.pi * np.arange(16) / 16
+    >>> bool(np.allclose(kress_weights(16) @ np.cos(t), -2 * np.pi * np.cos(t), atol=1e-13))
+    True
+    """
     if n % 2:
         raise ValueError(f"Kress weights need an even node count; got {n}")
     half = n // 2

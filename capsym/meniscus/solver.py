@@ -822,6 +822,15 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
     >>> from capsym import pair as exact
     >>> bool(abs(sol.energy - exact.energy(3.0, a=1.0, h1=0.1, h2=0.1)) < 1e-12)
     True
+
+    With gravity, a pinned disk's quadrupole has the energy (pi/2) h^2 x (K1(x) + K3(x)) / (2 K2(x)),
+    x = a / lc (result ``meniscus.gravity_disk``):
+
+    >>> from scipy.special import kv
+    >>> one = solve([Particle(Circle((0, 0), 1.0), quadrupole(0.1), free=False)], lc=2.0)
+    >>> x = 0.5
+    >>> bool(abs(one.self_energies[0] - math.pi / 2 * 0.01 * x * (kv(1, x) + kv(3, x)) / (2 * kv(2, x))) < 1e-14)
+    True
     """
     particles, host, container = _validate(particles, host, container, tol, gamma)
     if isinstance(lc, bool) or not isinstance(lc, int | float) or not lc > 0 or math.isnan(lc):
