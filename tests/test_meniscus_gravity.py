@@ -65,13 +65,32 @@ def test_one_pinned_disk_matches_the_closed_form(n, a_over_lc):
     assert abs(sol.self_energies[0] - ref) <= 1e-11 * ref
     assert abs(sol.self_energies[0] - ref) <= sol.self_error + 1e-15 * ref
     # the height: H K_n(r/lc)/K_n(a/lc) cos n(phi - phase)
-    r, phi = np.array([1.05 * a, 1.5 * a, 3 * a]), np.array([0.3, 2.0, -1.0])
+    r, phi = np.array([1.0001 * a, 1.001 * a, 1.05 * a, 1.5 * a, 3 * a]), np.array([0.3, 1.0, 0.3, 2.0, -1.0])
     z = 0.2 - 0.1j + r * np.exp(1j * phi)
+    k = mp.besselk
     exact = [
-        float(h * mp.besselk(n, rk / lc) / mp.besselk(n, a / lc) * mp.cos(n * (pk - 0.4)))
+        float(h * k(n, rk / lc) / k(n, a / lc) * mp.cos(n * (pk - 0.4)))
         for rk, pk in zip(r, phi, strict=True)
     ]
     assert sol.height(z.real, z.imag) == pytest.approx(exact, abs=1e-10 * h)
+    # the slope: radial K_n' = -(K_(n-1) + K_(n+1))/2, and the angular part
+    radial = [
+        float(-h * (k(n - 1, rk / lc) + k(n + 1, rk / lc)) / (2 * lc * k(n, a / lc)) * mp.cos(n * (pk - 0.4)))
+        for rk, pk in zip(r, phi, strict=True)
+    ]
+    angular = [
+        float(-h * n * k(n, rk / lc) / (rk * k(n, a / lc)) * mp.sin(n * (pk - 0.4)))
+        for rk, pk in zip(r, phi, strict=True)
+    ]
+    gx = np.array(radial) * np.cos(phi) - np.array(angular) * np.sin(phi)
+    gy = np.array(radial) * np.sin(phi) + np.array(angular) * np.cos(phi)
+    slope = sol.slope(z.real, z.imag)
+    scale = h * max(1.0, n) / min(a, lc)
+    # within 1e-4 of the size the gravity part's gradient (log-singular kernel) is summed on
+    # the curve refined at most 1024 times: 1e-6 there, 1e-8 from 1e-3 of the size on
+    assert slope[0] == pytest.approx([gx[0], gy[0]], abs=1e-6 * scale)
+    assert slope[1:, 0] == pytest.approx(gx[1:], abs=1e-8 * scale)
+    assert slope[1:, 1] == pytest.approx(gy[1:], abs=1e-8 * scale)
 
 
 @pytest.mark.parametrize("n", [0, 2, 3])

@@ -267,7 +267,11 @@ def _field(state, z):
             continue
         dist = np.abs(nd.z[None, :] - flat[:, None])
         nearest = np.argmin(dist, axis=1)
-        spacings = dist[np.arange(flat.size), nearest] / (nd.speed[nearest] * nd.dt)
+        # the distance to the curve, not to its nearest node: the offset along that node's
+        # normal (the tangential offset is at most half a spacing)
+        offset = flat - nd.z[nearest]
+        across = np.abs(np.real(np.conj(nd.normal[nearest]) * offset))
+        spacings = np.minimum(across, np.abs(offset)) / (nd.speed[nearest] * nd.dt)
         # refine each target's curve until it is _NEAR fine spacings away (powers of two)
         factor = np.where(
             spacings < _NEAR,
