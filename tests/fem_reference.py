@@ -595,7 +595,7 @@ def solve(
     gx, gy = w.grad
     x, y = basis.global_coordinates()
     dx = basis.dx
-    sq = gx * gx + gy * gy + mass * w.value**2
+    sq = gx * gx + gy * gy + mass * np.asarray(w) ** 2
     forces, torques = [], []
     for hole in holes:
         _, tx, ty = _theta(hole, x, y)
