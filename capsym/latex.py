@@ -14,7 +14,19 @@ from sympy.printing.latex import LatexPrinter
 from capsym.engine import Check, Result, Session, Verdict, entries
 from capsym.sections import PAPER
 
-__all__ = ["DERIVATIONS", "README", "render", "stale", "write"]
+__all__ = [
+    "CHECK_WORDS",
+    "DERIVATIONS",
+    "README",
+    "math",
+    "prose",
+    "relation",
+    "render",
+    "stale",
+    "standing",
+    "steps",
+    "write",
+]
 
 
 def _root() -> Path:
@@ -42,7 +54,7 @@ proof) a numeric spot check at high precision.  Premises are stated, not checked
 Each result is compared with the paper's printed form; the errata list the differences.
 """
 
-_CHECK_WORDS = {
+CHECK_WORDS = {
     Check.PREMISE: "premise",
     Check.IDENTITY: "identity",
     Check.INTEGRAL: "exact integral",
@@ -101,9 +113,10 @@ def _symbol_tex(match: re.Match) -> str | None:
     return f"${tex}$"
 
 
-def _prose(s: str) -> str:
+def prose(s: str, escape=_text) -> str:
     """Escape prose for LaTeX, with the symbols it names (theta_0, vartheta, h~_1, r^-n)
-    typeset as mathematics; inline $...$ is kept."""
+    typeset as mathematics; inline $...$ is kept. ``escape`` escapes the plain text
+    between them (the site passes a Markdown escape)."""
     out = []
     for part in re.split(r"(\$[^$]*\$)", s):
         if part.startswith("$"):
@@ -114,9 +127,9 @@ def _prose(s: str) -> str:
             tex = _symbol_tex(match)
             if tex is None:
                 continue
-            out.append(_text(part[pos : match.start()]) + tex)
+            out.append(escape(part[pos : match.start()]) + tex)
             pos = match.end()
-        out.append(_text(part[pos:]))
+        out.append(escape(part[pos:]))
     return "".join(out)
 
 
@@ -131,12 +144,14 @@ class _Printer(LatexPrinter):
         return super()._print_Symbol(expr, style=style)
 
 
-def _math(expr) -> str:
+def math(expr) -> str:
+    """An expression as LaTeX math (SymPy's printer; symbols named in LaTeX kept)."""
     return _Printer().doprint(expr)
 
 
-def _relation(result: Result) -> str:
-    return f"{_math(result.lhs)} = {_math(result.rhs)}"
+def relation(result: Result) -> str:
+    """The result as LaTeX math, lhs = rhs."""
+    return f"{math(result.lhs)} = {math(result.rhs)}"
 
 
 def _provenance(result: Result) -> str:
@@ -145,9 +160,9 @@ def _provenance(result: Result) -> str:
     return f"Result \\texttt{{{_text(result.key)}}}{where}{label}."
 
 
-def _standing(result: Result, proved: bool) -> str:
+def standing(result: Result, proved: bool) -> str:
     """What the result rests on: the kinds of its steps, and whether it is proved."""
-    kinds = ", ".join(f"{n} {_CHECK_WORDS[Check(k)].split(' (')[0]}" for k, n in result.kinds.items())
+    kinds = ", ".join(f"{n} {CHECK_WORDS[Check(k)].split(' (')[0]}" for k, n in result.kinds.items())
     if proved:
         return f"Steps: {kinds}. Proved.\n"
     why = []
@@ -162,27 +177,35 @@ def _standing(result: Result, proved: bool) -> str:
     return f"Steps: {kinds}. Not proved: " + "; ".join(why) + ".\n"
 
 
-def _result(result: Result, proved: bool) -> str:
-    lines = [f"\\subsection*{{{_prose(result.title)}}}", _provenance(result), ""]
-    lines.append("\\begin{enumerate}")
+def steps(result: Result) -> list[tuple]:
+    """Each step with how it was checked (words) and its relation as LaTeX math."""
+    out = []
     for step in result.steps:
         detail = step.detail if step.check is not Check.COMPUTED else ""
-        how = _CHECK_WORDS[step.check] + (f", {detail}" if detail else "")
-        lines.append(f"\\item {_prose(step.rule)} \\hfill[{_text(how)}]")
+        how = CHECK_WORDS[step.check] + (f", {detail}" if detail else "")
         if step.check is Check.COMPUTED:  # one expression: "x = x" would be vacuous
-            lines.append(f"\\[ {_math(step.rhs)} \\]")
+            out.append((step, how, math(step.rhs)))
         else:
-            lines.append(f"\\[ {_math(step.lhs)} = {_math(step.rhs)} \\]")
+            out.append((step, how, f"{math(step.lhs)} = {math(step.rhs)}"))
+    return out
+
+
+def _result(result: Result, proved: bool) -> str:
+    lines = [f"\\subsection*{{{prose(result.title)}}}", _provenance(result), ""]
+    lines.append("\\begin{enumerate}")
+    for step, how, shown in steps(result):
+        lines.append(f"\\item {prose(step.rule)} \\hfill[{_text(how)}]")
+        lines.append(f"\\[ {shown} \\]")
     lines.append("\\end{enumerate}")
-    lines.append(f"Result: \\[ {_relation(result)} \\]")
-    lines.append(_standing(result, proved))
+    lines.append(f"Result: \\[ {relation(result)} \\]")
+    lines.append(standing(result, proved))
     if result.conditions:
-        lines.append("Valid for: " + "; ".join(_prose(c) for c in result.conditions) + ".\n")
+        lines.append("Valid for: " + "; ".join(prose(c) for c in result.conditions) + ".\n")
     if result.verdict is Verdict.NOT_PRINTED:
         lines.append("Not printed in the paper.\n")
     else:
         lines.append(f"Printed: {_printed(result)}")
-        reason = f" {_prose(result.reason)}" if result.reason else ""
+        reason = f" {prose(result.reason)}" if result.reason else ""
         lines.append(f"Verdict: \\textbf{{{result.verdict.value}}}.{reason}\n")
     return "\n".join(lines)
 
@@ -209,8 +232,8 @@ def render(session: Session | None = None) -> dict[str, str]:
     rows = []
     for r in errata:
         rows.append(
-            f"\\paragraph{{{_prose(r.title)}}} {_provenance(r)} Verdict: \\textbf{{{r.verdict.value}}}.\n"
-            f"Printed: {_printed(r)}\nDerived: \\[ {_relation(r)} \\]\n{_prose(r.reason)}\n"
+            f"\\paragraph{{{prose(r.title)}}} {_provenance(r)} Verdict: \\textbf{{{r.verdict.value}}}.\n"
+            f"Printed: {_printed(r)}\nDerived: \\[ {relation(r)} \\]\n{prose(r.reason)}\n"
         )
     files["errata.tex"] = "\\section{Errata}\n\n" + "\n".join(rows)
     inputs = "".join(f"\\input{{{slug}}}\n" for slug in slugs)
