@@ -180,7 +180,7 @@ class Solution:
         return np.stack([g.real, g.imag], axis=-1)
 
     def excess_area_density(self, x, y):
-        """(1/2) |grad h|^2: the interface's excess area per unit projected area (small slopes)."""
+        """(1/2) (grad h)^2: the interface's excess area per unit projected area (small slopes)."""
         s = self.slope(x, y)
         return 0.5 * (s[..., 0] ** 2 + s[..., 1] ** 2)
 
