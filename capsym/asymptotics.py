@@ -198,7 +198,7 @@ def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, 
     L0 : array_like
         Distance of the particle's centre from the post's centre, > Rm + a.
     Rm, psi, Hm : array_like
-        Post radius (> 0), the interface's angle at its edge (|psi| < pi/2) and its height there.
+        Post radius (> 0), the interface's angle at its edge (abs(psi) < pi/2) and its height there.
     alpha : array_like
         Orientation of the quadrupole from the X axis (radians).
     order : {0, 1, 2}
@@ -206,7 +206,7 @@ def composite_height(X, Y, *, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, order=2, 
         reflection of the host's saddle, 2 that of its hexapole.
     error : bool
         Also return a bound on the host modes the order omits,
-        |Rm tan psi| q^(N+2) / ((N+2)(1 - q)) with q = a^2 / (L0 r).  It does not include the
+        abs(Rm tan psi) q^(N+2) / ((N+2)(1 - q)) with q = a^2 / (L0 r).  It does not include the
         post's own reflection of the disturbance (see :func:`reference_solution`).
     dps : int, optional
         Evaluate in mpmath at this many digits.
@@ -356,7 +356,7 @@ def reference_solution(*, a, h_qp, L0, Rm, psi, Hm=0.0, alpha=0.0, tol=1e-12, ma
 
     Least-squares collocation on both circles with n multipoles about each, n doubled from 8
     until the height on the boundaries and around the particle changes by less than ``tol``
-    times |h_qp| + |Rm tan psi| (a scale of the disturbance), or until n would exceed
+    times abs(h_qp) + abs(Rm tan psi) (a scale of the disturbance), or until n would exceed
     ``max_terms`` (at most :data:`MAX_TERMS`); then ``converged`` is False and ``error``
     is the last change.  A particle close to the post needs many multipoles (they converge
     as ((L0 - Rm - a) / a)-dependent powers).  Scalar scene only.
@@ -435,7 +435,7 @@ def composite_error_table(
     ``reference(X, Y)`` is any height function for the same ``scene`` (default :data:`SCENE`)
     taken as exact: for example a boundary-integral solution; without one, the multipole
     collocation of :func:`reference_solution` is used.  Errors are the largest absolute
-    difference on ``checked`` seeded points around the particle, also relative to |h_qp| and
+    difference on ``checked`` seeded points around the particle, also relative to abs(h_qp) and
     with the median difference removed (a pinned post raises the whole interface near the
     particle by a constant, ``PostParticleSolution.offset``, which no order of the composite
     has); times are per point over ``points`` points.  Markdown.

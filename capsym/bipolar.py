@@ -67,7 +67,7 @@ class PairSolution:
     energy : ndarray
         Interaction energy Delta E = E(r12) - gamma pi (h1^2 + h2^2) (energy units).
     error : ndarray
-        Estimated bound on |error of energy| (truncation plus rounding).
+        Estimated bound on abs(error of energy) (truncation plus rounding).
     modes : ndarray
         Number of Fourier modes summed (0 where the far-field series gave the energy).
     tilt1, tilt2 : ndarray, shape (..., 2)
@@ -284,7 +284,7 @@ def direct_tol(e, tol):
     """The tolerance of the direct sums that makes ``tol`` relative to the interaction.
 
     ``e`` is a / r12.  ``modes`` bounds each sum's tail relative to the particles' own
-    energy scale, pi (|h1| + |h2|)^2; the interaction of free particles is at least about
+    energy scale, pi (abs(h1) + abs(h2))^2; the interaction of free particles is at least about
     9 (a/r12)^8 of that scale (its self part, 18 pi (h1^2 + h2^2) (a/r12)^8, dominates far
     away), so the tail is bounded by that fraction of ``tol``.  It costs a few modes: M
     grows as ln(1/tol).

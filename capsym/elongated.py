@@ -127,7 +127,7 @@ def _outside(xp, yp, a, b) -> None:
 def isolated_energy(*, H, gamma=1.0):
     """Distortion energy gamma pi H^2 of an isolated elliptic quadrupole, for every a/b.
 
-    (gamma/2) int |grad h|^2 over the exterior (result ``elongated.isolated_energy``): the
+    (gamma/2) int (grad h)^2 over the exterior (result ``elongated.isolated_energy``): the
     map to elliptic coordinates is conformal, so the energy is that of a circle carrying
     the same amplitude.
 
@@ -206,11 +206,11 @@ _SERIES_TERMS = 9
 
 
 def tip_area_fraction(*, a, b, dps=None):
-    """Fraction of the excess area in the polar quadrants |phi| < pi/4 about the two tips.
+    """Fraction of the excess area in the polar quadrants abs(phi) < pi/4 about the two tips.
 
     1/2 + (2/pi) [(1 + 1/q^2) arctan q - 1/q], q = (a - b)/(a + b) (result
     ``elongated.tip_fraction``): 1/2 for a circle, 3/2 - 2/pi = 0.863 for a needle.  (The
-    regions of rise themselves, |eta| < pi/4, always hold exactly half: result
+    regions of rise themselves, abs(eta) < pi/4, always hold exactly half: result
     ``elongated.area_by_sign``.)  Below q = 0.1 the series 1/2 + (4/pi) sum_n (-1)^(n-1)
     q^(2n-1) / (4 n^2 - 1) is summed (9 terms, error < 1e-19) instead of the closed form,
     which cancels there.
@@ -280,7 +280,7 @@ def _neglected(r12, a, b, H1, H2, alpha1, alpha2, gamma):
     The first-order cross terms at r12^-10 are exact; the second-order ones (each contact
     line pinning its neighbour's z^3 term, and the cross term of its z^2 terms at r12^-4 and
     r12^-6) are sized by the circle's 48 pi gamma q_1^2 a^6 / r12^10 and by
-    4 pi gamma a^4 |P_4 P_6|, and the whole is doubled.
+    4 pi gamma a^4 abs(P_4 P_6), and the whole is doubled.
     """
     r12, a, b, H1, H2, alpha1, alpha2, gamma = (
         np.asarray(v, dtype=float) for v in (r12, a, b, H1, H2, alpha1, alpha2, gamma)
@@ -532,7 +532,7 @@ def trajectory(
 
 
 def _exterior_powers(z, centre, angle, a, b):
-    """s = e^{-(w - xi0)} of an ellipse, |s| <= 1 outside, and 1/sqrt(z'^2 - c^2) e^{-i angle}."""
+    """s = e^{-(w - xi0)} of an ellipse, abs(s) <= 1 outside, and 1/sqrt(z'^2 - c^2) e^{-i angle}."""
     zp = (z - centre) * np.exp(-1j * angle)
     root = _root(zp + 0j, a, b)
     return (a + b) / (zp + root), np.exp(-1j * angle) / root
@@ -546,7 +546,7 @@ def collocation_energy(r12, *, a, b, H1, H2, alpha1, alpha2, gamma=1.0, modes=48
     ellipse), and the contact lines' heights, heaves and tilts are matched at 2 modes + 1
     points per particle; a free tilt T makes the moment of the contact-line force balance
     the tilted hole, oint x dh/dn ds = pi a b T.  The energy is
-    gamma sum_k [-(1/2) oint h dh/dxi d eta + (1/2) pi a b |T_k|^2] less gamma pi H_k^2 each
+    gamma sum_k [-(1/2) oint h dh/dxi d eta + (1/2) pi a b (T_k)^2] less gamma pi H_k^2 each
     (the small-slope energy of free particles, as in :mod:`capsym.pair`).  Returns
     (energy, estimate), the estimate the change from ``modes // 2`` modes.
 

@@ -393,7 +393,7 @@ def _solve(Rm, Rring, Hm, psi, a, L0, h_qp, alpha, N, tol_green, rigid):
 
 
 def _energy(Rm, psi, a, L0, gamma, N, phi, sigma, tilt, slope, boundary):
-    """gamma [ (1/2) int_{annulus - disk} |grad h|^2 + (1/2) pi a^2 |tilt|^2 - (1/2) int_annulus |grad h_host|^2 ]."""
+    """gamma [ (1/2) int_{annulus - disk} (grad h)^2 + (1/2) pi a^2 (tilt)^2 - (1/2) int_annulus (grad h_host)^2 ]."""
     w = 2 * np.pi * a / N
     eta = boundary  # eta on the contact line at the nodes
     X, Y = L0 + a * np.cos(phi), a * np.sin(phi)
@@ -463,7 +463,7 @@ def particle_near_post(
     h_qp : float
         Quadrupole amplitude of the pinned contact line (length).
     psi : float
-        Slope angle of the host at the post (radians, |psi| < pi/2): the host is
+        Slope angle of the host at the post (radians, abs(psi) < pi/2): the host is
         Hm - Rm tan(psi) ln(L/Rm), pinned on the post and on the ring.
     Hm : float
         Height of the host on the post (length).
@@ -476,7 +476,7 @@ def particle_near_post(
         the error bound falls below ``tol`` times the scale of the data, or N = 513 (then
         ``error`` says how far it got).
     tol : float
-        Relative tolerance on the height, against max(|h_qp|, the host's departure from its
+        Relative tolerance on the height, against max(abs(h_qp), the host's departure from its
         tangent plane on the contact line).
     heave, tilt : float and (float, float), optional
         Prescribe the particle's height and slope (d/dx, d/dy) instead of solving for a
@@ -488,9 +488,9 @@ def particle_near_post(
         Call ``.height(L, theta)`` for the height anywhere; ``.error`` bounds its error.
 
     The energy is gamma times the excess area relative to the host without the particle,
-    in small slopes: (1/2) int |grad h|^2 over the interface outside the hole, plus the
-    shrinkage (1/2) pi a^2 |tilt|^2 of the tilted particle's projected hole, less
-    (1/2) int |grad h_host|^2 over the whole annulus.
+    in small slopes: (1/2) int (grad h)^2 over the interface outside the hole, plus the
+    shrinkage (1/2) pi a^2 (tilt)^2 of the tilted particle's projected hole, less
+    (1/2) int (grad h_host)^2 over the whole annulus.
 
     Examples
     --------

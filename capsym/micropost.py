@@ -324,8 +324,8 @@ def log_error(L, *, Rm, psi, Hm, Rring, lc):
     Returns
     -------
     (height, curvature) : tuple of ndarray
-        |h_log - h| / (Rm tan psi), the height error in units of the log's prefactor, and
-        |dc0_log / dc0 - 1|, the relative error of the deviatoric curvature.
+        abs(h_log - h) / (Rm tan psi), the height error in units of the log's prefactor, and
+        abs(dc0_log / dc0 - 1), the relative error of the deviatoric curvature.
 
     Examples
     --------

@@ -323,7 +323,7 @@ def energy(
         the gap and ``tol`` scaled to the interaction (``capsym.bipolar.modes``,
         ``capsym.bipolar.direct_tol``).
     error : bool
-        Also return the error estimate, a bound on |error| (truncation plus rounding).  For
+        Also return the error estimate, a bound on abs(error) (truncation plus rounding).  For
         "reflections" it is measured against the exact free solution (so it bounds the
         far-field approximation's error at every gap; it costs one exact solve).
     order : int

@@ -5,7 +5,7 @@ separation ``d`` (the facing end faces of two particles), the interface between 
 at h = A1 cos(k y) on wall 1 and h = A2 cos(k2 y + phase) on wall 2.  With gravity the
 small-slope interface obeys (laplacian - 1/lc^2) h = 0; each mode decays across the strip at
 q = sqrt(k^2 + 1/lc^2).  The energy is gamma/2 times the integral over the strip of
-|grad h|^2 + h^2/lc^2 (surface and gravity; the second term is zero for ``lc = inf``),
+(grad h)^2 + h^2/lc^2 (surface and gravity; the second term is zero for ``lc = inf``),
 averaged along the walls, so it is an energy per unit wall length.
 
 - Matched wavenumbers (``k2`` None or equal to ``k``): the modes of the two walls
@@ -14,7 +14,7 @@ averaged along the walls, so it is an energy per unit wall length.
   or by a phase under pi/2 attract far away and repel inside q d* = arccosh((A1^2 + A2^2) /
   (2 A1 A2 cos phase)).
 - Mismatched wavenumbers (``k2 != k``): the cross term averages out along walls long
-  compared with 1/|k - k2|, E = (gamma/4) [A1^2 q1 coth(q1 d) + A2^2 q2 coth(q2 d)], and
+  compared with 1/abs(k - k2), E = (gamma/4) [A1^2 q1 coth(q1 d) + A2^2 q2 coth(q2 d)], and
   the walls repel at every separation.
 
 Units: any consistent set: lengths (d, A, 1/k, lc) in L, gamma in energy/L^2; energies per
@@ -140,7 +140,7 @@ def wall_energy(d, *, k, A1, A2, phase=0.0, gamma=1.0, lc=math.inf, k2=None, dps
     """Energy per unit wall length of the interface between two walls at separation ``d``.
 
     gamma/2 times the wall-length average of the integral over the strip of
-    |grad h|^2 + h^2/lc^2, the contact lines pinned at A1 cos(k y) and A2 cos(k2 y + phase).
+    (grad h)^2 + h^2/lc^2, the contact lines pinned at A1 cos(k y) and A2 cos(k2 y + phase).
 
     Parameters
     ----------
@@ -159,7 +159,7 @@ def wall_energy(d, *, k, A1, A2, phase=0.0, gamma=1.0, lc=math.inf, k2=None, dps
     k2 : array_like, optional
         Wavenumber of wall 2's contact line, > 0; None (default) for ``k2 = k``.  Where
         ``k2 != k`` the cross term is taken as averaged out (walls long compared with
-        1/|k - k2|).
+        1/abs(k - k2)).
     dps : int, optional
         Evaluate in mpmath at this many digits.
 

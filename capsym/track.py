@@ -3,7 +3,7 @@
 A track is a CSV file with a header naming a time column ``t`` and either a distance
 column ``L`` (from the post's centre) or positions ``x`` and ``y`` (the post's centre given
 separately).  :func:`infer` takes the energy dissipated along the path,
-W = mu a C_d times the integral of U dL (U = |dL/dt|, from a Savitzky-Golay fit to L(t)), and
+W = mu a C_d times the integral of U dL (U = abs(dL/dt), from a Savitzky-Golay fit to L(t)), and
 regresses it on the change of deviatoric curvature X = dc0(L) - dc0(L0):
 
 * paper's closure:  W = gamma pi a^2 (h_p / 2) X;
@@ -247,7 +247,7 @@ def _smooth(track: Track, window: int | None):
 
 def dissipated_energy(track: Track, *, a, mu, Cd, window=None) -> np.ndarray:
     """Energy dissipated by drag from the first point: mu a C_d times the integral of U^2 dt
-    (= the integral of U |dL|), J for SI inputs; one value per point, starting at 0."""
+    (= the integral of U abs(dL)), J for SI inputs; one value per point, starting at 0."""
     from scipy.integrate import cumulative_trapezoid
 
     for n, v in (("a", a), ("mu", mu), ("Cd", Cd)):

@@ -13,8 +13,8 @@ this module does not import SymPy.
 
 References
 ----------
-.. [1] The review's section "The trapping of isolated particles on planar interfaces",
-   eqs. (p1), (p2) and the unlabelled displays before them; see ``capsym errata``.
+The review's section "The trapping of isolated particles on planar interfaces", eqs. (p1),
+(p2) and the unlabelled displays before them; see ``capsym errata``.
 """
 
 from __future__ import annotations
@@ -189,7 +189,7 @@ def pinned_trapping_energy(
     gamma : array_like
         Interfacial tension, > 0.
     h : array_like
-        Quadrupole amplitude h_qp at the contact line; |h| << a sin(theta) for validity.
+        Quadrupole amplitude h_qp at the contact line; abs(h) << a sin(theta) for validity.
     theta0 : array_like, optional
         Equilibrium (Young) contact angle that sets gamma_SV - gamma_SL; default theta.
     phase : {"preferred", "liquid", "vapour"}
