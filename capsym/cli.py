@@ -468,8 +468,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=_errata)
     for name, run, what in (
-        ("latex", _latex, "derivations/*.tex"),
-        ("codegen", _codegen, "capsym/_generated/*.py"),
+        ("latex", _latex, "the derivations' LaTeX in derivations/ and the README's table"),
+        ("codegen", _codegen, "the numeric modules in capsym/_generated/"),
     ):
         p = sub.add_parser(name, help=f"regenerate {what}")
         p.add_argument("--check", action="store_true", help="fail if the committed copy is stale")
