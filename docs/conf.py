@@ -8,8 +8,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "docs" / "_ext"))
 
-import capsym  # noqa: E402
 import nbcache  # noqa: E402
+
+import capsym  # noqa: E402
 
 # the notebooks' kernels inherit this: figures as PNG outputs, drawn off screen
 os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"

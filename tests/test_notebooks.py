@@ -64,6 +64,8 @@ def test_notebook_executes(path: Path, monkeypatch: pytest.MonkeyPatch):
     from jupyter_cache.base import CacheBundleIn
 
     store = cache.get_cache(_nbcache().cache_path())
-    record = store.cache_notebook_bundle(CacheBundleIn(notebook, str(path)), check_validity=True, overwrite=True)
+    record = store.cache_notebook_bundle(
+        CacheBundleIn(notebook, str(path)), check_validity=True, overwrite=True
+    )
     # what the site will look up is what ran here
     assert store.match_cache_notebook(jupytext.read(path)).pk == record.pk

@@ -82,7 +82,12 @@ def _result_page(result, proved: bool, latex) -> str:
             lines.append("")
             lines += ["   " + row if row else "" for row in _math_block(shown).splitlines()]
             lines.append("")
-    lines += ["## Result", "", _math_block(latex.relation(result)), _md(latex.standing(result, proved).strip())]
+    lines += [
+        "## Result",
+        "",
+        _math_block(latex.relation(result)),
+        _md(latex.standing(result, proved).strip()),
+    ]
     lines.append("")
     if result.conditions:
         lines += ["Valid for: " + "; ".join(prose(c, _md) for c in result.conditions) + ".", ""]
@@ -99,7 +104,12 @@ def _result_page(result, proved: bool, latex) -> str:
 
 
 def _section_page(title: str, rows: list, proved) -> str:
-    lines = [f"# {_md(title)}", "", "| result | title | paper label | verdict | steps | proved |", "|---|---|---|---|---|---|"]
+    lines = [
+        f"# {_md(title)}",
+        "",
+        "| result | title | paper label | verdict | steps | proved |",
+        "|---|---|---|---|---|---|",
+    ]
     for r in rows:
         label = f"`{r.label}`" if r.label else "-"
         title_md = r.title.replace("|", "\\|").replace("$", "")
@@ -121,7 +131,12 @@ def _errata_page(errata, latex) -> str:
     ]
     for r in errata:
         label = f", eq. `{r.label}`" if r.label else ""
-        lines += [f"## {latex.prose(r.title, _md)}", "", f"{_doc(r.key)}{label}. Verdict: **{r.verdict.value}**.", ""]
+        lines += [
+            f"## {latex.prose(r.title, _md)}",
+            "",
+            f"{_doc(r.key)}{label}. Verdict: **{r.verdict.value}**.",
+            "",
+        ]
         lines += ["Printed:", "", _printed(r, latex.prose), "Derived:", "", _math_block(latex.relation(r))]
         lines += [latex.prose(r.reason, _md), ""]
     return "\n".join(lines)
