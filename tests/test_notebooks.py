@@ -7,6 +7,8 @@ The executed notebooks are stored in the execution cache the documentation site 
 from __future__ import annotations
 
 import importlib.util
+import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -69,3 +71,34 @@ def test_notebook_executes(path: Path, monkeypatch: pytest.MonkeyPatch):
     )
     # what the site will look up is what ran here
     assert store.match_cache_notebook(jupytext.read(path)).pk == record.pk
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def test_notebook_code_is_linted(path: Path, tmp_path: Path):
+    """ruff lints the notebooks' code as it linted the .ipynb: the cells as a script, with the
+    rules ruff relaxes for notebooks (imports in later cells, a closing semicolon, display)."""
+    jupytext = pytest.importorskip("jupytext")
+    ruff = shutil.which("ruff")
+    if ruff is None:
+        pytest.skip("ruff is not installed")
+    script = tmp_path / f"{path.stem}.py"
+    script.write_text(jupytext.writes(jupytext.read(path), "py:percent"))
+    done = subprocess.run(
+        [
+            ruff,
+            "check",
+            "--quiet",
+            "--no-cache",
+            "--config",
+            str(ROOT / "pyproject.toml"),  # the project's rules, as for the package
+            "--config",
+            "builtins = ['display']",
+            "--extend-ignore",
+            "E402,E703",
+            str(script),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
