@@ -50,9 +50,6 @@ autodoc_default_options = {"members": False}
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 
-# macros of the paper's LaTeX that MathJax does not define
-mathjax3_config = {"tex": {"macros": {"nulldelimiterspace": "0pt"}}}
-
 html_theme = "pydata_sphinx_theme"
 html_title = f"capsym {release}"
 html_theme_options = {"navigation_depth": 2, "show_toc_level": 2}

@@ -56,9 +56,15 @@ def _doc(key: str) -> str:
     return f"{{doc}}`{key} </derivations/results/{key}>`"
 
 
+def _for_mathjax(tex: str) -> str:
+    """The paper's TeX as MathJax reads it: the register it lacks replaced by its value in
+    LaTeX, and \\hfill (alignment inside \\atop, which MathJax refuses) dropped."""
+    return re.sub(r"\\hfill(?![A-Za-z])", "", tex.replace("\\nulldelimiterspace", "1.2pt"))
+
+
 def _printed(result, prose) -> str:
     """The printed form: display math, or the paper's own text where it mixes words and math."""
-    shown = result.printed_display
+    shown = _for_mathjax(result.printed_display)
     return prose(shown, _md) + "\n" if "$" in shown else _math_block(shown)
 
 
