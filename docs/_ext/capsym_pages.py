@@ -65,7 +65,10 @@ def _for_mathjax(tex: str) -> str:
 def _printed(result, prose) -> str:
     """The printed form: display math, or the paper's own text where it mixes words and math."""
     shown = _for_mathjax(result.printed_display)
-    return prose(shown, _md) + "\n" if "$" in shown else _math_block(shown)
+    if "$" not in shown:
+        return _math_block(shown)
+    quoted = re.fullmatch(r"\\text\{(.*)\}", shown.strip(), re.S)  # a statement quoted whole
+    return prose(quoted.group(1) if quoted else shown, _md) + "\n"
 
 
 def _result_page(result, proved: bool, latex) -> str:
