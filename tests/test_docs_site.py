@@ -29,8 +29,8 @@ PAGES = {
     "notebook": "notebooks/planar_trapping.html",
     "derivation": "derivations/results/planar.trapping_energy.html",
     "errata": "derivations/errata.html",  # every printed form that differs, in the paper's TeX
-    "printed text": "derivations/results/elongated.aperture.html",  # words, math and \\kern
-    "printed layout": "derivations/results/asymptotics.matching.html",  # \\hfill in \\atop
+    "printed_text": "derivations/results/elongated.aperture.html",  # words, math and \\kern
+    "printed_layout": "derivations/results/asymptotics.matching.html",  # \\hfill in \\atop
 }
 # flags for a headless Chromium run as root on a machine without a network
 FLAGS = [
