@@ -39,6 +39,7 @@ this path does not use.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from scipy import special
@@ -154,14 +155,31 @@ class _Blocks:
 
     def __init__(self, c, lc):
         nd = c.nodes
-        self.S, self.D, self.T = helmholtz.self_blocks(nd, lc)
-        radius = c.shape.radius if isinstance(c.shape, Circle) and nd.uniform else None
-        self.dtn = helmholtz.dtn(nd, self.D, self.T, lc, radius)
+        if nd.circle_radius is not None:
+            self.S, self.D, self.T, self.dtn = _circle_blocks(nd.n, nd.circle_radius, lc)
+        else:
+            self.S, self.D, self.T = helmholtz.self_blocks(nd, lc)
+            self.dtn = helmholtz.dtn(nd, self.D, self.T, lc)
         sign = 0.5 if c.kind == "container" else -0.5
         self.limit = self.D + sign * np.eye(nd.n)
         if c.kind != "container":
             g, grad = monopole(nd.z, c.centre, lc, c.shape.size)
             self.g, self.dn_g = g, np.real(np.conj(nd.normal) * grad)
+
+
+@lru_cache(maxsize=32)
+def _circle_blocks(n: int, radius: float, lc: float):
+    """(S, D, T, dtn) of a circle with n uniform nodes (read-only, shared between calls).
+
+    The kernels depend on the nodes' distances and normals only, the same for every circle
+    of one radius (its centre and the node count fixed), so one set serves them all.
+    """
+    nd = place(Circle((0.0, 0.0), radius), n, [], n=n)
+    S, D, T = helmholtz.self_blocks(nd, lc)
+    out = (S, D, T, helmholtz.dtn(nd, D, T, lc, radius))
+    for a in out:
+        a.flags.writeable = False
+    return out
 
 
 def _isolated(c, b, data, lc):

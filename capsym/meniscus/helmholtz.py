@@ -95,19 +95,23 @@ def self_blocks(nodes: CurveNodes, lc: float):
 
     Matrices (n, n) acting on nodal values; D is the principal value (add -1/2 for the
     exterior limit, +1/2 for the interior one).  n is the curve's normal ``nodes.normal``.
+    On a circle with uniform nodes the kernels depend on t_j - t_i only: S and D are
+    circulants, computed from their first rows.
     """
     n = nodes.n
     lam = 1.0 / lc
     z, zt = nodes.z, nodes.zt
     speed = nodes.speed
-    diff = z[None, :] - z[:, None]  # z_s - z_t, rows t (targets), columns s (sources)
+    circulant = nodes.circle_radius is not None
+    rows = np.arange(1 if circulant else n)  # the target nodes computed
+    diff = z[None, :] - z[rows, None]  # z_s - z_t, rows t (targets), columns s (sources)
     r = np.abs(diff)
-    off = ~np.eye(n, dtype=bool)
+    off = np.arange(n)[None, :] != rows[:, None]
     r_safe = np.where(off, r, 1.0)
     x = lam * r_safe
     tt = 2 * np.pi * np.arange(n) / n
-    log_sin = np.log(np.where(off, 4 * np.sin((tt[:, None] - tt[None, :]) / 2) ** 2, 1.0))
-    R = kress_weights(n)
+    log_sin = np.log(np.where(off, 4 * np.sin((tt[rows, None] - tt[None, :]) / 2) ** 2, 1.0))
+    R = kress_weights(n)[rows]
     w = 2 * np.pi / n
     chi = window(x)
     xc = np.minimum(x, WINDOW[1])
@@ -115,8 +119,8 @@ def self_blocks(nodes: CurveNodes, lc: float):
     m1 = -chi * special.i0(xc) * speed[None, :] / (4 * np.pi)
     m = special.k0(x) * speed[None, :] / (2 * np.pi)
     m2 = np.where(off, m - m1 * log_sin, 0.0)
-    m1[~off] = -speed / (4 * np.pi)
-    m2[~off] = speed / (2 * np.pi) * (-_EULER - np.log(lam * speed / 2))
+    m1[~off] = -speed[rows] / (4 * np.pi)
+    m2[~off] = speed[rows] / (2 * np.pi) * (-_EULER - np.log(lam * speed[rows] / 2))
     S = R * m1 + w * m2
     # double layer: L = K1(lam r) lam n_s.(z_s - z_t) / r |z'_s| / (2 pi), L1 its log coefficient / 2
     normal = nodes.normal
@@ -126,8 +130,11 @@ def self_blocks(nodes: CurveNodes, lc: float):
     l2 = np.where(off, lk - l1 * log_sin, 0.0)
     curvature = np.imag(np.conj(zt) * _second_derivative(nodes)) / speed**2
     l1[~off] = 0.0
-    l2[~off] = curvature / (4 * np.pi)
+    l2[~off] = curvature[rows] / (4 * np.pi)
     D = R * l1 + w * l2
+    if circulant:
+        shift = (np.arange(n)[None, :] - np.arange(n)[:, None]) % n
+        S, D = S[0][shift], D[0][shift]
     # Maue: T = -(d/ds S d/ds - lam^2 (n_t . n_s) S)
     dt = _derivative_matrix(n)
     ds = dt / speed[:, None]

@@ -18,6 +18,8 @@ from its boundary values (``interior_dtn``).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from capsym.meniscus.nodes import CurveNodes
@@ -39,9 +41,24 @@ def double_layer_matrix(targets: np.ndarray, z: np.ndarray, zt_dt: np.ndarray) -
 
 
 def self_block(nodes: CurveNodes) -> np.ndarray:
-    """The exterior limit of Re F on the curve itself: K with the singularity subtracted."""
+    """The exterior limit of Re F on the curve itself: K with the singularity subtracted.
+
+    On a circle with uniform nodes Im[zeta'_j / (zeta_j - zeta_i)] = 1/2 for every j != i,
+    so K is 1 / (2 n) off the diagonal and -(n - 1) / (2 n) on it, whatever the radius
+    (the block is shared between calls: read-only).
+    """
+    if nodes.circle_radius is not None:
+        return _circle_block(nodes.n)
     k = double_layer_matrix(nodes.z, nodes.z, nodes.zt * nodes.dt)
     k[np.diag_indices_from(k)] = -k.sum(axis=1)
+    return k
+
+
+@lru_cache(maxsize=32)
+def _circle_block(n: int) -> np.ndarray:
+    k = np.full((n, n), 0.5 / n)
+    np.fill_diagonal(k, -(n - 1) * 0.5 / n)
+    k.flags.writeable = False
     return k
 
 

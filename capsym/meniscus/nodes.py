@@ -18,8 +18,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property, lru_cache
 
 import numpy as np
+
+from capsym.meniscus.shapes import Circle
 
 __all__ = ["Bump", "CurveNodes", "place"]
 
@@ -76,6 +79,8 @@ class CurveNodes:
     z: np.ndarray
     zt: np.ndarray
     uniform: bool = False  # nodes uniform in the shape's own parameter
+    #: the radius when the curve is a circle with uniform nodes (closed-form blocks apply)
+    circle_radius: float | None = None
 
     @property
     def n(self) -> int:
@@ -85,30 +90,37 @@ class CurveNodes:
     def dt(self) -> float:
         return 2 * np.pi / self.n
 
-    @property
+    @cached_property
     def speed(self) -> np.ndarray:
         return np.abs(self.zt)
 
-    @property
+    @cached_property
     def ds(self) -> np.ndarray:
         return self.speed * self.dt
 
-    @property
+    @cached_property
     def tangent(self) -> np.ndarray:
         return self.zt / self.speed
 
-    @property
+    @cached_property
     def normal(self) -> np.ndarray:
         return -1j * self.tangent
 
     def derivative(self, values: np.ndarray) -> np.ndarray:
         """d/dt of a periodic function sampled at the nodes (spectral; last axis)."""
-        n = self.n
-        k = np.fft.fftfreq(n, 1 / n)
-        if n % 2 == 0:
-            k[n // 2] = 0.0
-        out = np.fft.ifft(1j * k * np.fft.fft(values, axis=-1), axis=-1)
+        out = np.fft.ifft(_wavenumbers(self.n) * np.fft.fft(values, axis=-1), axis=-1)
         return out.real if np.isrealobj(values) else out
+
+
+@lru_cache(maxsize=64)
+def _wavenumbers(n: int) -> np.ndarray:
+    """i k for the spectral derivative on n nodes (the Nyquist mode dropped); read-only."""
+    k = np.fft.fftfreq(n, 1 / n)
+    if n % 2 == 0:
+        k[n // 2] = 0.0
+    k = 1j * k
+    k.flags.writeable = False
+    return k
 
 
 def place(shape, n_base: int, bumps: list[Bump], scale: float = 1.0, n: int | None = None) -> CurveNodes:
@@ -126,4 +138,8 @@ def place(shape, n_base: int, bumps: list[Bump], scale: float = 1.0, n: int | No
         total = n_base + sum(n_bumps)
         spec = [(b.at, max(0.0, 1.0 - b.width), b.nodes / total) for b in bumps]
         theta, dtheta = _invert(n, n_base / total, spec)
-    return CurveNodes(theta=theta, z=shape.z(theta), zt=shape.dz(theta) * dtheta, uniform=not bumps)
+    # a circle with uniform nodes: its self blocks and Dirichlet-to-Neumann map are closed forms
+    radius = shape.radius if not bumps and isinstance(shape, Circle) else None
+    return CurveNodes(
+        theta=theta, z=shape.z(theta), zt=shape.dz(theta) * dtheta, uniform=not bumps, circle_radius=radius
+    )

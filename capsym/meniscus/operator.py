@@ -35,16 +35,29 @@ class Operator:
         self.total = int(start[-1])
         self.z = np.concatenate([c.nodes.z for c in curves])
         self.weights = np.concatenate([c.nodes.zt * c.nodes.dt / (2j * np.pi) for c in curves])
-        self.blocks = [kernels.self_block(c.nodes) for c in curves]
         self.inside = np.concatenate([np.full(c.nodes.n, c.kind == "container", dtype=float) for c in curves])
         self.dense = self.total <= DENSE
         if self.dense:
-            m = kernels.double_layer_matrix(self.z, self.z, 2j * np.pi * self.weights)
+            m = kernels.double_layer_matrix(
+                self.z, self.z, np.concatenate([c.nodes.zt * c.nodes.dt for c in curves])
+            )
+            # each self block is its diagonal block of the plain rule with the singularity
+            # subtracted (``kernels.self_block``, read from the assembled matrix)
+            self.blocks = []
             for k, c in enumerate(curves):
                 rows = self.rows(k)
-                m[rows, rows] = self.blocks[k] + (np.eye(c.nodes.n) if c.kind == "container" else 0.0)
+                if c.nodes.circle_radius is not None:
+                    block = kernels.self_block(c.nodes)
+                else:
+                    block = m[rows, rows].copy()
+                    block[np.diag_indices_from(block)] = -block.sum(axis=1)
+                self.blocks.append(block)
+                m[rows, rows] = block
+                if c.kind == "container":
+                    m[rows, rows] += np.eye(c.nodes.n)
             self.matrix = m
         else:
+            self.blocks = [kernels.self_block(c.nodes) for c in curves]
             self.matrix = None
             self._rowsum = np.concatenate([-np.diag(b) for b in self.blocks])
             self._sources = np.ascontiguousarray(np.vstack([self.z.real, self.z.imag]))

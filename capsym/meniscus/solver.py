@@ -62,6 +62,10 @@ MAX_NODES = 200_000
 DIRECT = 2500
 #: nodes above which a solve warns that it will take a while
 SLOW = 50_000
+#: planned nodes up to which the first pass is at 3/2 of the plan: a pass this small costs
+#: its fixed overhead, not its nodes, and the plan is often just short of the tolerance,
+#: so starting finer saves a pass (the check still compares passes 2/3 apart)
+SMALL = 200
 
 
 @dataclass(frozen=True)
@@ -846,7 +850,8 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
     base, bumps = _plan(curves, tol)
     if finite:
         base = gravity.resolve(curves, base, tol, float(lc))
-    scale, previous, changes = 1.0, None, []
+    planned = sum(n + sum(b.nodes for b in bb) for n, bb in zip(base, bumps, strict=True))
+    scale, previous, changes = (1.5 if planned <= SMALL else 1.0), None, []
     while True:
         if finite:
             state = gravity.solve_once(
