@@ -4,6 +4,7 @@ See ``capsym.meniscus.solver`` for the method.  Units as in the rest of capsym: 
 any unit L, gamma in energy / L^2, energies in that unit, forces in energy / L.
 """
 
+from capsym.meniscus.dish import Dish
 from capsym.meniscus.heights import Height, elliptic_quadrupole, fourier, quadrupole, samples, undulation
 from capsym.meniscus.hosts import DecayingMicropost, Harmonic, Host, Micropost, Planar, Saddle, Tilt
 from capsym.meniscus.shapes import Circle, Curve, Ellipse, Polygon, Shape
@@ -13,6 +14,7 @@ __all__ = [
     "Circle",
     "Curve",
     "DecayingMicropost",
+    "Dish",
     "Ellipse",
     "Harmonic",
     "Height",

@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from capsym.meniscus import gravity, kernels
+from capsym.meniscus.dish import Dish
 from capsym.meniscus.geometry import approaches, inside
 from capsym.meniscus.heights import as_height
 from capsym.meniscus.hosts import Host, Planar
@@ -780,7 +781,9 @@ def _energy_derivatives(state, step):
     return forces, torques
 
 
-def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma=1.0) -> Solution:
+def solve(
+    particles, *, host=None, container=None, container_height=None, lc=math.inf, tol=1e-10, gamma=1.0
+) -> Solution:
     """Solve the small-slope meniscus around ``particles`` and return energies, forces and torques.
 
     Parameters
@@ -795,6 +798,13 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
         or the ring around a micropost).  Without one the interface is unbounded: free
         particles' fields decay, and pinned ones' tend to a constant (no net vertical force
         overall).
+    container_height : Height, number or callable, optional
+        The wall's own contact-line data: its height relative to the host, a function of
+        the container's parameter (for a Circle, the polar angle phi about its centre; e.g.
+        ``undulation(2, H)`` for a dish whose wall height varies as H cos 2 phi).  The
+        undisturbed interface is then the host plus the harmonic field with these data
+        (``capsym.meniscus.dish.Dish``), and the energy is relative to it.  Without gravity
+        and without posts only (ValueError otherwise).
     lc : float
         Capillary length (L).  ``math.inf``: no gravity, the height is harmonic.  Finite:
         (laplacian - 1/lc^2) h = 0 (``capsym.meniscus.gravity``); pinned particles may then
@@ -844,6 +854,15 @@ def solve(particles, *, host=None, container=None, lc=math.inf, tol=1e-10, gamma
     if isinstance(lc, bool) or not isinstance(lc, int | float) or not lc > 0 or math.isnan(lc):
         raise ValueError(f"lc must be a capillary length > 0 (math.inf: no gravity); got {lc!r}")
     finite = math.isfinite(lc)
+    if container_height is not None:
+        if container is None:
+            raise ValueError("container_height needs a container")
+        if finite:
+            raise ValueError(
+                f"container_height is supported without gravity only (lc=math.inf); got lc={lc!r}"
+            )
+        # the wall's field to well below the solve's tolerance: it enters every curve's data
+        host = Dish(host, container, container_height, tol=max(1e-3 * tol, 1e-14))
     if finite:
         host = gravity.check_host(host, lc)
     curves = _curves(particles, host, container)
