@@ -277,16 +277,23 @@ def _errata(args) -> int:
 
 
 def _generated(args, module, what: str) -> int:
-    if args.check:
-        stale = module.stale()
-        for path in stale:
-            print(f"stale: {path}", file=sys.stderr)
-        if stale:
-            print(f"{what} are stale; run `capsym {args.command}` and commit the result", file=sys.stderr)
-        return 1 if stale else 0
-    for path in module.write() if hasattr(module, "write") else module.generate():
-        print(f"wrote {path}")
-    return 0
+    # the caches of `capsym check`: a result whose sources are unchanged is recalled, not
+    # derived again (each is keyed by its sources, so a recalled result is the derived one)
+    session = _session(True)
+    try:
+        if args.check:
+            stale = module.stale(session=session)
+            for path in stale:
+                print(f"stale: {path}", file=sys.stderr)
+            if stale:
+                print(f"{what} are stale; run `capsym {args.command}` and commit the result", file=sys.stderr)
+            return 1 if stale else 0
+        written = module.write(session=session) if hasattr(module, "write") else module.generate(session)
+        for path in written:
+            print(f"wrote {path}")
+        return 0
+    finally:
+        session.save()
 
 
 def _latex(args) -> int:

@@ -23,6 +23,19 @@ def session(check_cache):
     s.save()
 
 
+@pytest.fixture(scope="session")
+def derived(session):
+    """The shared session with every result derived and saved, once per run: a command run
+    in the test (``capsym check``, ``latex --check``, ...) or a second session then recalls
+    them from the results cache instead of deriving them all again."""
+    from capsym.engine import entries
+
+    for e in entries():
+        session.derive(e.key)
+    session.save()
+    return session
+
+
 @pytest.fixture(autouse=True)
 def _private_cache(monkeypatch, check_cache, request):
     """CLI runs use the shared cache, with whatever the session has proved so far."""

@@ -6,11 +6,12 @@ import pytest
 
 from capsym import codegen, latex
 from capsym.cli import main
-from capsym.engine import Session
+from capsym.engine import Session, entries
+from capsym.engine.registry import _survives_pickling
 
 
-def test_check_json_lists_every_result(capsys):
-    assert main(["check", "--json", "--no-cache"]) == 0
+def test_check_json_lists_every_result(derived, capsys):
+    assert main(["check", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
     assert {"key", "section", "paper_label", "verdict", "steps", "seconds"} <= set(rows[0])
     by_key = {r["key"]: r for r in rows}
@@ -22,14 +23,30 @@ def test_check_json_lists_every_result(capsys):
     assert any(r["proved"] for r in rows)
 
 
-def test_check_table_and_progress(capsys):
+def test_check_table_and_progress(derived, capsys):
     assert main(["check"]) == 0
     out = capsys.readouterr()
     assert "planar.trapping_energy" in out.out and "verdict" in out.out
     assert "ok (" in out.err
+    kept = sum(_survives_pickling(derived.derive(e.key)) for e in entries())  # the rest is re-derived
+    assert f"{kept} results recalled unchanged" in out.out and kept > len(entries()) - 5
 
 
-def test_errata_json(capsys):
+def test_no_cache_rederives_and_reproves(derived, monkeypatch, capsys):
+    """--no-cache ignores both caches: every check is run again and nothing is recalled (on a
+    few planar results, so that the run does not derive all of them a second time)."""
+    from capsym.engine import registry
+
+    keep = [e.key for e in entries() if e.key.startswith("planar.") and not derived.derive(e.key).depends][:3]
+    monkeypatch.setattr(registry, "_REGISTRY", {k: registry._REGISTRY[k] for k in keep})
+    assert main(["check", "--no-cache"]) == 0
+    out = capsys.readouterr().out
+    assert "0 from the cache" in out and "0 results recalled" in out
+    assert main(["check"]) == 0  # the same results with the caches: all recalled
+    assert "3 results recalled" in capsys.readouterr().out
+
+
+def test_errata_json(derived, capsys):
     assert main(["errata", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
     assert {"key", "paper_label", "printed", "derived", "verdict", "reason"} <= set(rows[0])
@@ -42,7 +59,7 @@ def test_list(capsys):
     assert "planar.pinned_hole" in capsys.readouterr().out
 
 
-def test_a_failing_step_makes_check_exit_nonzero(monkeypatch, capsys):
+def test_a_failing_step_makes_check_exit_nonzero(derived, monkeypatch, capsys):
     import sympy as sp
 
     from capsym.engine import registry
@@ -57,17 +74,17 @@ def test_a_failing_step_makes_check_exit_nonzero(monkeypatch, capsys):
     assert "one is two" in capsys.readouterr().err
 
 
-def test_generated_numeric_modules_are_fresh(session):
-    assert codegen.stale(session) == [], "run `capsym codegen` and commit"
+def test_generated_numeric_modules_are_fresh(derived):
+    assert codegen.stale(derived) == [], "run `capsym codegen` and commit"
 
 
-def test_generated_latex_is_fresh_and_deterministic(session, check_cache):
-    assert latex.stale(session=session) == [], "run `capsym latex` and commit"
-    session.save()
-    assert latex.render(session) == latex.render(Session(check_cache))  # a second, independent session
+def test_generated_latex_is_fresh_and_deterministic(derived, check_cache):
+    assert latex.stale(session=derived) == [], "run `capsym latex` and commit"
+    derived.save()
+    assert latex.render(derived) == latex.render(Session(check_cache))  # a second, independent session
 
 
 @pytest.mark.parametrize("cmd", [["latex", "--check"], ["codegen", "--check"]])
-def test_check_flags_pass_on_a_fresh_tree(cmd, monkeypatch, tmp_path):
+def test_check_flags_pass_on_a_fresh_tree(derived, cmd, monkeypatch, tmp_path):
     monkeypatch.chdir(tmp_path)  # the generated files are found from the package, not the working directory
     assert main(cmd) == 0
