@@ -17,6 +17,9 @@ if TYPE_CHECKING:
 
 __all__ = ["COMPUTED_DETAIL", "Derivation", "StepError", "VerdictError"]
 
+BOOKKEEPING = sp.Symbol("epsilon", positive=True)
+"""The parameter that counts powers of a small amplitude (``capsym.sections._common.eps``)."""
+
 COMPUTED_DETAIL = "the sides were identical as built: SymPy computed one from the other"
 
 
@@ -240,12 +243,26 @@ class Derivation:
 
     def _tie(self, lhs, rhs) -> str | None:
         """How the result rests on the steps: "step" if its right side is a side of a
-        checked step, "relation" if it expands to the last checked step's right side,
+        checked step, "relation" if it expands to the last checked step's right side, if the result's
+        equation is a checked step's equation rearranged, or if it is a side with the
+        bookkeeping parameter epsilon set to 1,
         "premise" if it is a side of a premise only, else None."""
         checked = [s for s in self._steps if s.check is not Check.PREMISE]
         sides = {id(x) for s in checked for x in (s.lhs, s.rhs)}
         if any(rhs == x for s in checked for x in (s.lhs, s.rhs)) or id(rhs) in sides:
             return "step"
+        # the result's equation is a checked step's equation rearranged
+        if not isinstance(rhs, sp.MatrixBase) and any(
+            not isinstance(s.lhs, sp.MatrixBase) and sp.expand((lhs - rhs) - (s.lhs - s.rhs)) == 0
+            for s in checked
+        ):
+            return "relation"
+        # a side with the bookkeeping parameter epsilon, which counts powers of a small
+        # amplitude, set to 1: the step holds to its stated order in that amplitude
+        for s in checked:
+            for x in (s.lhs, s.rhs):
+                if BOOKKEEPING in x.free_symbols and _sub(x, {BOOKKEEPING: 1}) == rhs:
+                    return "relation"
         last = checked[-1].rhs if checked else None
         if last is not None and isinstance(last, sp.MatrixBase) == isinstance(rhs, sp.MatrixBase):
             # expanded only: simplify would cost more than the derivation for the many

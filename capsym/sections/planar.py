@@ -134,14 +134,14 @@ def hole_area(d: Derivation):
     )
     hole = sp.Integral(rho, (rho, 0, sp.sqrt(radius2)), (PHI, 0, 2 * sp.pi))
     area = d.step(
-        hole,
-        sp.pi * A**2 * sp.sin(theta0) ** 2,
-        rule="area of the disk P inside the contact circle",
+        -hole,
+        -sp.pi * A**2 * sp.sin(theta0) ** 2,
+        rule="the interface loses the disk P inside the contact circle",
         by=Check.INTEGRAL,
     )
     return d.result(
         dA_LV,
-        -area,
+        area,
         symbols=described(_THETA0, among=area),
         conditions=("0 <= theta_0 <= pi",),
         printed=-sp.pi * A**2 * sp.sin(theta0) ** 2,
@@ -175,7 +175,12 @@ def young(d: Derivation):
         2 * sp.pi * A**2 * sp.sin(theta) * (gamma_SV - gamma_SL - GAMMA * sp.cos(theta)),
         rule="differentiate with respect to the immersion angle",
     )
-    stationary = sp.solve(sp.Eq(slope / (2 * sp.pi * A**2 * sp.sin(theta)), 0), gamma_SV)[0]
+    stationary = d.solve(
+        sp.Eq(slope / (2 * sp.pi * A**2 * sp.sin(theta)), 0),
+        gamma_SV,
+        rule="the slope vanishes inside 0 < theta_0 < pi only where its last factor does",
+        solution=gamma_SL + GAMMA * sp.cos(theta),
+    )
     d.step(
         sp.Subs(slope, gamma_SV, stationary),
         0,
@@ -216,9 +221,10 @@ def energy_change(d: Derivation):
         rule="state 2: the sphere at the interface",
     )
     change = d.step(
-        E2 - E1, (gamma_SV - gamma_SL) * A_SV + GAMMA * dA_LV, rule="the wetted areas add to 4 pi a^2"
+        (E2 - E1).subs(A_SV, dA_SV),
+        (gamma_SV - gamma_SL) * dA_SV + GAMMA * dA_LV,
+        rule="the wetted areas add to 4 pi a^2; no solid touches the vapour in state 1, so A_SV = Delta A_SV",
     )
-    change = change.subs(A_SV, dA_SV)
     return d.result(
         dE,
         change,
@@ -435,6 +441,13 @@ def _on_contact_line(v: sp.Matrix, profile: sp.Expr) -> sp.Matrix:
     return v.subs(_h, profile).doit().subs(R, A)
 
 
+def _at_contact_line(d: Derivation, v: sp.Matrix, profile: sp.Expr, value: sp.Matrix, rule: str):
+    """The step ``v`` on the contact line r = a of ``profile`` = ``value``, the derivatives
+    and the substitution kept unevaluated so that the written-out ``value`` is checked."""
+    held = v.subs(_h, profile).applyfunc(lambda e: sp.Subs(e, R, A) if e.has(R) else e)
+    return d.step(held, value, rule=rule)
+
+
 def _contour(integrand: sp.Matrix) -> sp.Matrix:
     """The contour integral over the contact line r = a of a vector on (e_r, e_phi, e_z)."""
     cartesian = to_cartesian(integrand) * A  # ds = a dphi
@@ -473,7 +486,13 @@ _B1 = Symbol(b1, "dipole amplitude at the contact line", "m")
 
 @_pinned_line("planar.monopole_conormal", title="Conormal on the contact line of a monopole")
 def monopole_conormal(d: Derivation):
-    m = _on_contact_line(_conormal(d).subs(eps, 1), b0 * sp.log(R))
+    m = _at_contact_line(
+        d,
+        _conormal(d).subs(eps, 1),
+        b0 * sp.log(R),
+        sp.Matrix([1, 0, b0 / A]),
+        rule="on the contact line r = a of the monopole h = b_0 ln r",
+    )
     return d.result(
         sp.Symbol(r"\mathbf{m}"),
         m,
@@ -487,7 +506,13 @@ def monopole_conormal(d: Derivation):
 
 @_pinned_line("planar.dipole_conormal", title="Conormal on the contact line of a dipole")
 def dipole_conormal(d: Derivation):
-    m = _on_contact_line(_conormal(d).subs(eps, 1), _mode(1, b1, 0))
+    m = _at_contact_line(
+        d,
+        _conormal(d).subs(eps, 1),
+        _mode(1, b1, 0),
+        sp.Matrix([1, 0, -b1 * sp.cos(PHI) / A]),
+        rule="on the contact line r = a of the dipole h = b_1 (a/r) cos phi",
+    )
     return d.result(
         sp.Symbol(r"\mathbf{m}"),
         m,
@@ -501,7 +526,13 @@ def dipole_conormal(d: Derivation):
 
 @_pinned_line("planar.dipole_moment_arm", title="Moment R x m on the contact line of a dipole")
 def dipole_moment_arm(d: Derivation):
-    moment = _on_contact_line(_moment(d).subs(eps, 1), _mode(1, b1, 0))
+    moment = _at_contact_line(
+        d,
+        _moment(d).subs(eps, 1),
+        _mode(1, b1, 0),
+        sp.Matrix([0, 2 * b1 * sp.cos(PHI), 0]),
+        rule="on the contact line r = a of the dipole: h and -r dh/dr each give b_1 cos phi",
+    )
     return d.result(
         sp.Symbol(r"\mathbf{R} \times \mathbf{m}"),
         moment,
@@ -593,16 +624,14 @@ def mode_torque(d: Derivation):
 
 @_pinned_line("planar.area_element", title="Small-slope area element")
 def area_element(d: Derivation):
-    slope2 = sp.Symbol("s", nonnegative=True)  # |grad h|^2
+    grad2 = sp.Symbol(r"\nabla h \cdot \nabla h", nonnegative=True)
     element = d.step(
-        sp.sqrt(1 + eps**2 * slope2),
-        1 + eps**2 * slope2 / 2,
+        sp.sqrt(1 + eps**2 * grad2),
+        1 + eps**2 * grad2 / 2,
         rule="dA = sqrt(1 + |grad h|^2) dx dy, expanded to second order in the slope",
         by=Check.SERIES,
         order=(eps, 4),
     ).subs(eps, 1)
-    grad2 = sp.Symbol(r"\nabla h \cdot \nabla h", nonnegative=True)
-    element = element.subs(slope2, grad2)
     return d.result(
         sp.Symbol(r"\mathrm{d}A_{LV} / \mathrm{d}x \mathrm{d}y"),
         element,
