@@ -25,11 +25,12 @@ _E0 = Symbol(E0, "the energy without the deviatoric coupling: planar and mean-cu
 
 
 def _consistent(d: Derivation) -> sp.Expr:
-    """The deviatoric part of the energy, from curved.trapping_energy."""
+    """E0 plus the deviatoric part of the energy, from curved.trapping_energy (the
+    substitutions kept unevaluated, so that the written-out part is checked)."""
     energy = d.use("curved.trapping_energy").rhs
     return d.step(
-        energy.subs(H0, 0) - energy.subs({H0: 0, dc0: 0}),
-        -GAMMA * sp.pi * A**2 * h_qp * dc0 * sp.cos(2 * alpha) + GAMMA * sp.pi * dc0**2 * A**4 / 8,
+        E0 + sp.Subs(energy, H0, 0) - sp.Subs(energy, (H0, dc0), (0, 0)),
+        E0 - GAMMA * sp.pi * A**2 * h_qp * dc0 * sp.cos(2 * alpha) + GAMMA * sp.pi * dc0**2 * A**4 / 8,
         rule="the part of the trapping energy (curved.trapping_energy) that depends on Delta c_0",
     )
 
@@ -38,12 +39,11 @@ def _consistent(d: Derivation) -> sp.Expr:
     "curvature_energy.aligned", title="Curvature capillary energy, aligned quadrupole", label="energy-22"
 )
 def aligned(d: Derivation):
-    coupling = d.step(
-        _consistent(d).subs(alpha, 0),
-        -GAMMA * sp.pi * A**2 * h_qp * dc0 + GAMMA * sp.pi * dc0**2 * A**4 / 8,
+    energy = d.step(
+        sp.Subs(_consistent(d), alpha, 0),
+        E0 - GAMMA * sp.pi * A**2 * h_qp * dc0 + GAMMA * sp.pi * dc0**2 * A**4 / 8,
         rule="aligned: alpha = 0",
     )
-    energy = E0 + coupling
     return d.result(
         sp.Symbol(r"\Delta E"),
         energy,
@@ -63,7 +63,7 @@ def aligned(d: Derivation):
     "curvature_energy.rotated", title="Curvature capillary energy, rotated quadrupole", label="energy-23"
 )
 def rotated(d: Derivation):
-    energy = E0 + _consistent(d)
+    energy = _consistent(d)
     return d.result(
         sp.Symbol(r"\Delta E"),
         energy,
