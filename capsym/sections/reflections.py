@@ -142,6 +142,12 @@ def reflected_field(d: Derivation):
     d.step(laplacian, 0, rule="eta_1 is harmonic: each mode of the boundary data continues as (a/r_1)^m")
     d.step((host + eta).subs(r1, A), data, rule="h_1 = host + eta_1 meets the pinned contact line at r_1 = a")
     d.step(sp.Limit(eta * r1, r1, sp.oo), 0, rule="eta_1 decays at infinity")
+    eta = d.step(
+        eta,
+        h1 * A**2 / r1**2 * sp.cos(2 * (phi1 - alpha1))
+        - 3 * h2 * A**6 / (r12**4 * r1**2) * sp.cos(2 * (phi1 + alpha2)),
+        rule="written out: the pinned quadrupole and the reflection of the neighbour's saddle",
+    )
     printed = h1 * A**2 / r1**2 * sp.cos(
         2 * (phi1 - alpha1)
     ) - 3 * h2 * A**2 / r12**4 * A**4 / r1**2 * sp.cos(2 * (phi1 + alpha2))
@@ -240,7 +246,8 @@ def particle_energy(d: Derivation):
         rule="to O(r_12^-4): the pinning cost gamma pi Delta c_0^2 a^4 / 8 is O(r_12^-8)",
         by=Check.SERIES,
         order=(t, 5),
-    ).subs(t, 1 / r12)
+    )
+    energy = d.step(sp.Subs(energy, t, 1 / r12), _leading_coupling(), rule="back to r_12 = 1/t")
     return d.result(
         sp.Symbol(r"\Delta E_1"),
         energy,
