@@ -98,7 +98,9 @@ def grounded_potential(d: Derivation):
     d.step(laplacian_polar(induced, evaluate=False), 0, rule="the induced potential is harmonic")
     d.step(sp.Limit(induced, R, sp.oo), 0, rule="the induced potential decays at infinity")
     d.step(sp.Subs(ext + induced, R, A), 0, rule="the disk is grounded: psi(a) = 0")
-    potential = ext + induced
+    potential = d.step(
+        ext + induced, psi0 * (R**2 - A**4 / R**2) * sp.cos(2 * PHI), rule="applied and induced together"
+    )
     printed = psi0 * (R**2 - A**4 / R**2) * sp.cos(2 * PHI)
     return d.result(
         psi,
@@ -423,6 +425,11 @@ def charged_potential(d: Derivation):
     d.step(sp.Limit(outside - external(), R, sp.oo), 0, rule="psi_outside - psi_ext decays at infinity")
     d.step(outside.subs(R, A), qp * sp.cos(2 * PHI), rule="the quadrupolar potential on the edge")
     d.step(outside.subs(R, A), inside.subs(R, A), rule="continuous at the edge (eq. eq-pot)")
+    outside = d.step(
+        outside,
+        qp * A**2 / R**2 * sp.cos(2 * PHI) + psi0 * (R**2 - A**4 / R**2) * sp.cos(2 * PHI),
+        rule="written out: the edge's own quadrupole and the grounded disk's potential",
+    )
     printed = qp * A**2 / R**2 * sp.cos(2 * PHI) + psi0 * (R**2 - A**4 / R**2) * sp.cos(2 * PHI)
     return d.result(
         sp.Symbol(r"\psi^{outside}"),
