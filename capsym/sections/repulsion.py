@@ -489,7 +489,11 @@ def far_limit(d: Derivation):
         by=Check.SERIES,
         order=(t, 3),
     )
-    far = leading.subs(t, sp.exp(-q * D))
+    far = d.step(
+        sp.Subs(leading, t, sp.exp(-q * D)),
+        -GAMMA * q * A1 * A2 * sp.cos(phi) * sp.exp(-q * D) + GAMMA * q * S / 2 * sp.exp(-2 * q * D),
+        rule="back to t = e^{-qd}",
+    )
     return d.result(
         sp.Symbol(r"\Delta E"),
         far,
@@ -570,9 +574,11 @@ def identical_walls(d: Derivation):
         -GAMMA * q * _A**2 / 2,
         rule="to -gamma q A^2 / 2 per unit length at contact, where the interface between the walls vanishes",
     )
-    sign = sp.sign(simple)
-    if sign != -1:
-        raise ValueError(f"the force of identical walls is not negative: sign {sign}")
+    sign = d.step(
+        sp.sign(simple, evaluate=False),
+        sp.Integer(-1),
+        rule="gamma, q, A^2 and cosh^2 are positive: the force is negative, an attraction",
+    )
     return d.result(
         sp.Symbol(r"\operatorname{sign} F"),
         sign,
@@ -589,9 +595,11 @@ def mismatched_walls(d: Derivation):
     force = d.use("repulsion.mismatched_force").rhs.subs({A1: _B1, A2: _B2})
     squares = GAMMA / 4 * ((_B1 * q1 / sp.sinh(q1 * D)) ** 2 + (_B2 * q2 / sp.sinh(q2 * D)) ** 2)
     d.step(force, squares, rule="the force is a sum of squares")
-    sign = sp.sign(squares)
-    if sign != 1:
-        raise ValueError(f"the force of mismatched walls is not positive: sign {sign}")
+    sign = d.step(
+        sp.sign(squares, evaluate=False),
+        sp.Integer(1),
+        rule="a sum of squares of non-zero terms is positive: a repulsion",
+    )
     return d.result(
         sp.Symbol(r"\operatorname{sign} F"),
         sign,
@@ -699,13 +707,14 @@ def balance(d: Derivation):
         "times W); the rest of each particle acts only through its far-field quadrupole; the two add",
     )
     pull = d.step(
-        -sp.diff(-Cq / (D + r0) ** 4, D),
-        -4 * Cq / (D + r0) ** 5,
-        rule="the attraction's force, -d/dd of -C/(d + r_0)^4",
+        sp.Derivative(-Cq / (D + r0) ** 4, D),
+        4 * Cq / (D + r0) ** 5,
+        rule="the attraction's strength, d/dd of -C/(d + r_0)^4 (its force is minus this), which the "
+        "walls' repulsion balances",
     )
     return d.result(
         W * FWALL,
-        -pull,
+        pull,
         symbols=(*_symbols(pull), Symbol(FWALL, "repulsion per unit wall length (repulsion.force)", "N/m")),
         conditions=(
             "end-to-end, mirror-symmetric pair: walls of length W at gap d, quadrupoles at r_12 = d + r_0",
