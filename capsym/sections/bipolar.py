@@ -530,10 +530,11 @@ def _sympy_residuals(n: int, self_part: sp.Expr, pair_part: sp.Expr):
     return tuple(r.as_expr().subs(sp.Symbol("q"), q) for r in residuals)
 
 
-_CHECKED = 14  # the SymPy cross-check of the q-series runs to q^14
+_CHECKED = _SERIES  # the SymPy cross-check runs to the order the numeric code uses
 
 
-def _far_field(d: Derivation, which: int) -> sp.Expr:
+def _far_field(d: Derivation, which: int) -> tuple[sp.Expr, sp.Expr]:
+    """The series in a / r_12 and pi gamma times it, a side of the step that checks it."""
     q_exact = _q_series(_SERIES)[which]
     truncated = [_polynomial(p[: _CHECKED + 1], q) for p in _q_series(_SERIES)]
     d.step(
@@ -541,7 +542,8 @@ def _far_field(d: Derivation, which: int) -> sp.Expr:
         0,
         rule="the energy of free particles as a series in q = e^{-s}: the quadrupole-quadrupole sums of "
         "bipolar.mode_energy with the Fourier coefficients of bipolar.fourier, the tilts eliminated "
-        "(exact rational arithmetic to q^26; SymPy's expansion of the same sums agrees to q^14)",
+        "(exact rational arithmetic; SymPy's expansion of the same sums, in its polynomial ring, agrees "
+        "to q^26, the order the numeric code uses)",
         by=Check.SERIES,
         order=(q, _CHECKED + 1),
     )
@@ -552,21 +554,22 @@ def _far_field(d: Derivation, which: int) -> sp.Expr:
         solution=(1 - sp.sqrt(1 - 4 * epsilon**2)) / (2 * epsilon),
     )
     eps_exact = _to_epsilon(q_exact, _SERIES)
-    d.step(
-        _polynomial(q_exact[: _CHECKED + 1], q).subs(q, root),
-        _polynomial(eps_exact[: _CHECKED + 1], epsilon),
-        rule="in powers of a / r_12 (the substitution carried to (a/r_12)^26 exactly)",
+    series = _polynomial(eps_exact, epsilon)
+    value = d.step(
+        sp.pi * GAMMA * _polynomial(q_exact[: _CHECKED + 1], q).subs(q, root),
+        sp.pi * GAMMA * series,
+        rule="in powers of a / r_12, to (a / r_12)^26 (SymPy's series of the root against the exact "
+        "Catalan substitution)",
         by=Check.SERIES,
         order=(epsilon, _CHECKED + 1),
     )
-    return _polynomial(eps_exact, epsilon)
+    return series, value
 
 
 _FAR = "a / r_12 < 1/2; the series converges like (2a / r_12)^{2k}"
 
 
-def _far_result(d: Derivation, name: str, series: sp.Expr):
-    value = sp.pi * GAMMA * series
+def _far_result(d: Derivation, name: str, value: sp.Expr):
     return d.result(
         sp.Symbol(name),
         value,
@@ -578,7 +581,7 @@ def _far_result(d: Derivation, name: str, series: sp.Expr):
 
 @_bipolar("bipolar.far_field_self", title="Far-field series: each particle's image in its free neighbour")
 def far_field_self(d: Derivation):
-    series = _far_field(d, 0)
+    series, value = _far_field(d, 0)
     from capsym.sections import curved
 
     cost = sp.expand(d.use("curvature_energy.aligned").rhs).coeff(curved.dc0, 2) * curved.dc0**2
@@ -590,12 +593,12 @@ def far_field_self(d: Derivation):
         "there: gamma pi Delta c_0^2 a^4 / 8 (curvature_energy.aligned) with Delta c_0 = 12 |h| a^2 / r_12^4 "
         "(reflections.neighbour_curvature), an independent derivation",
     )
-    return _far_result(d, "R", series)
+    return _far_result(d, "R", value)
 
 
 @_bipolar("bipolar.far_field_pair", title="Far-field series: the quadrupole-quadrupole interaction")
 def far_field_pair(d: Derivation):
-    series = _far_field(d, 1)
+    series, value = _far_field(d, 1)
     leading = d.use("reflections.pair_energy").rhs
     d.step(
         (sp.pi * GAMMA * series.coeff(epsilon, 4) * epsilon**4).subs(epsilon, A / r12)
@@ -605,7 +608,7 @@ def far_field_pair(d: Derivation):
         leading,
         rule="its leading term is the method of reflections' pair energy (reflections.pair_energy)",
     )
-    return _far_result(d, "P", series)
+    return _far_result(d, "P", value)
 
 
 # -- numeric functions ------------------------------------------------------------------------
