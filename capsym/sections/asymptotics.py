@@ -380,15 +380,16 @@ def matching(d: Derivation):
         slope * rt * sp.cos(PHI),
         rule="order lambda: the tangent plane, epsilon lambda r~ cos(phi), which the inner frame removes",
     )
-    quadrupole = d.step(
-        c[2], rt**2 * sp.cos(2 * PHI) / 4, rule="order lambda^2: the saddle of the deviatoric curvature"
+    value = d.step(
+        lam**2 * c[2],
+        lam**2 * rt**2 * sp.cos(2 * PHI) / 4,
+        rule="order lambda^2: the saddle of the deviatoric curvature",
     )
     d.step(
         c[3],
         rt**3 * sp.cos(3 * PHI) / (12 * slope),
         rule="order lambda^3: a hexapole whose coefficient is 1/(12 epsilon)",
     )
-    value = lam**2 * quadrupole
     return d.result(
         sp.Limit(h_outer, lam, 0),
         value,
@@ -456,7 +457,11 @@ def _expansion(d: Derivation) -> InnerExpansion:
 def inner_solution(d: Derivation):
     d.use("asymptotics.inner_far_field")
     solved = _expansion(d)
-    value = solved.inner(upto=1)
+    value = d.step(
+        solved.inner(upto=1),
+        h_qp / (A * rt**2) * sp.cos(2 * (PHI - alpha)) + lam / 4 * (rt**2 - 1 / rt**2) * sp.cos(2 * PHI),
+        rule="orders 0 and 1 together: the pinned quadrupole, and the saddle less its reflection",
+    )
     printed = h_qp / (A * rt**2) * sp.cos(2 * PHI) + lam / 4 * (rt**2 - 1 / rt**2) * sp.cos(2 * PHI)
     return d.result(
         h_inner,
@@ -560,6 +565,11 @@ def disturbance_orders(d: Derivation):
             rule=f"order {k}: the host's mode {k + 1} on the contact line, continued as (a/r)^{k + 1} with the "
             f"opposite sign (a term of the series of R_m tan(psi) ln|1 + a^2/(L_0 z)|)",
         )
+    terms = d.step(
+        terms,
+        sp.Matrix([h_qp * (A / R) ** 2 * sp.cos(2 * (PHI - alpha)), _modes_of_image(2), _modes_of_image(3)]),
+        rule="the three orders together",
+    )
     return d.result(
         sp.Symbol(r"(\eta_0, \eta_1, \eta_2)"),
         terms,
