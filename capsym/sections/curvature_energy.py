@@ -137,11 +137,10 @@ def _at_gradient(expr: sp.Expr) -> sp.Expr:
 @_curvature("curvature_energy.force", title="Force on a particle in a varying deviatoric curvature field")
 def force(d: Derivation):
     value = d.step(
-        _force(d, d.use("curvature_energy.rotated").rhs),
-        GAMMA * sp.pi * A**2 * (h_qp * sp.cos(2 * alpha) - A**2 * dc0_of_L / 4) * sp.diff(dc0_of_L, L),
+        _at_gradient(_force(d, d.use("curvature_energy.rotated").rhs)),
+        GAMMA * sp.pi * A**2 * (h_qp * sp.cos(2 * alpha) - A**2 * dc0 / 4) * _GRADIENT,
         rule="F = -dE/dL at fixed orientation, in a field whose principal axes do not turn along L",
     )
-    value = _at_gradient(value)
     symbols = (*described(*_HOST[1:2], *_PARTICLE, among=value), *_FORCE_SYMBOLS)
     return d.result(sp.Symbol("F_L"), value, symbols=symbols, conditions=_SLOW, verdict=Verdict.NOT_PRINTED)
 
@@ -149,11 +148,10 @@ def force(d: Derivation):
 @_curvature("curvature_energy.force_paper", title="Force implied by the printed curvature energy")
 def force_paper(d: Derivation):
     value = d.step(
-        _force(d, d.use("curvature_energy.rotated").printed),
-        GAMMA * sp.pi * A**2 * h_qp * sp.cos(2 * alpha) / 2 * sp.diff(dc0_of_L, L),
+        _at_gradient(_force(d, d.use("curvature_energy.rotated").printed)),
+        GAMMA * sp.pi * A**2 * h_qp * sp.cos(2 * alpha) / 2 * _GRADIENT,
         rule="F = -dE/dL of the printed energy-23, for comparison with what experiments infer",
     )
-    value = _at_gradient(value)
     symbols = (*described(*_HOST[1:2], *_PARTICLE, among=value), *_FORCE_SYMBOLS)
     return d.result(sp.Symbol("F_L"), value, symbols=symbols, conditions=_SLOW, verdict=Verdict.NOT_PRINTED)
 

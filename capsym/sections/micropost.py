@@ -222,6 +222,7 @@ def log_host(d: Derivation):
         by=Check.SERIES,
         order=(eps, 2),
     )
+    log = d.step(sp.Subs(_plain(log), s, L / Rm), log, rule="back to L = R_m s")
     return d.result(
         h_host,
         log,
