@@ -130,8 +130,12 @@ def contact_line(d: Derivation):
     d.step(c**2 * (sp.cosh(xi0) ** 2 - sp.sinh(xi0) ** 2), c**2, rule="a^2 - b^2 = c^2")
     d.step(c * sp.cosh(xi0) + c * sp.sinh(xi0), c * sp.exp(xi0), rule="a + b = c e^{xi_0}")
     d.step(c * sp.cosh(xi0) - c * sp.sinh(xi0), c * sp.exp(-xi0), rule="a - b = c e^{-xi_0}")
-    value = sp.log((A + b) / sp.sqrt(A**2 - b**2))
-    d.step(sp.exp(2 * value), (A + b) / (A - b), rule="e^{2 xi_0} = (a + b)/(a - b)")
+    value = d.solve(
+        sp.Eq(sp.exp(2 * xi0), (A + b) / (A - b)),
+        xi0,
+        rule="e^{2 xi_0} = (a + b)/(a - b), the ratio of the last two",
+        solution=sp.log((A + b) / sp.sqrt(A**2 - b**2)),
+    )
     return d.result(
         xi0,
         value,
