@@ -155,3 +155,60 @@ def test_check_cache_skips_reproving_but_not_rederiving(tmp_path):
     assert second.recalled == 0
     assert all(s.cached for s in result.steps if s.check not in (Check.PREMISE, Check.COMPUTED))
     assert len(result.steps) == len(first.derive("planar.wetted_area").steps)
+
+
+def _register(monkeypatch, key, func):
+    from capsym.engine import registry
+
+    monkeypatch.setitem(registry._REGISTRY, key, registry.Entry(key, "t", "s", None, func))
+
+
+def test_a_registered_result_must_rest_on_a_checked_step(monkeypatch):
+    """A result that is no side of a checked step (nor follows from one) is refused when it
+    is derived; the same result ending in a step whose side it is, is accepted."""
+
+    def untied(d):
+        d.step(sp.sin(x) ** 2 + sp.cos(x) ** 2, 1, rule="Pythagoras")
+        return d.result(sp.Symbol("y"), 2 * x, symbols=(Symbol(x, "x"),), verdict=Verdict.NOT_PRINTED)
+
+    def tied(d):
+        value = d.step(2 * sp.sin(x) ** 2 + 2 * sp.cos(x) ** 2, 2, rule="twice Pythagoras")
+        return d.result(sp.Symbol("y"), value, symbols=(), verdict=Verdict.NOT_PRINTED)
+
+    _register(monkeypatch, "test.untied", untied)
+    _register(monkeypatch, "test.tied", tied)
+    with pytest.raises(VerdictError, match="neither a side of a checked step"):
+        Session().derive("test.untied")
+    assert Session().derive("test.tied").tie == "step"
+
+
+def test_the_list_of_untied_results_cannot_go_stale(monkeypatch):
+    from capsym import sections
+
+    def tied(d):
+        value = d.step(2 * sp.sin(x) ** 2 + 2 * sp.cos(x) ** 2, 2, rule="twice Pythagoras")
+        return d.result(sp.Symbol("y"), value, symbols=(), verdict=Verdict.NOT_PRINTED)
+
+    _register(monkeypatch, "test.listed", tied)
+    monkeypatch.setattr(sections, "UNTIED", sections.UNTIED | {"test.listed"})
+    with pytest.raises(VerdictError, match="remove it from"):
+        Session().derive("test.listed")
+
+
+def test_ties_beyond_a_side(monkeypatch):
+    """A solved equation rearranged, and a side with the bookkeeping epsilon set to 1, tie a
+    result; the same expression with another symbol set to 1 does not."""
+    from capsym.engine.derivation import BOOKKEEPING as eps
+
+    d = _d()
+    y, c = sp.Symbol("y", real=True), sp.Symbol("c", positive=True)
+    d.solve(sp.Eq(y - c * x, 0), y, rule="solve for y")
+    assert d.result(y - c * x, sp.S.Zero, symbols=(), verdict=Verdict.NOT_PRINTED).tie == "relation"
+    d = _d()
+    d.step(sp.sqrt(1 + eps * x), 1 + eps * x / 2, rule="expand", by=Check.SERIES, order=(eps, 2))
+    r = d.result(sp.Symbol("s"), 1 + x / 2, symbols=(Symbol(x, "x"),), verdict=Verdict.NOT_PRINTED)
+    assert r.tie == "relation"
+    d = _d()
+    d.step(sp.sqrt(1 + c * x) ** 2, 1 + c * x, rule="square")
+    r = d.result(sp.Symbol("s"), 1 + x, symbols=(Symbol(x, "x"),), verdict=Verdict.NOT_PRINTED)
+    assert r.tie is None

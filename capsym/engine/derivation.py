@@ -243,17 +243,27 @@ class Derivation:
 
     def _tie(self, lhs, rhs) -> str | None:
         """How the result rests on the steps: "step" if its right side is a side of a
-        checked step, "relation" if it expands to the last checked step's right side, if the result's
-        equation is a checked step's equation rearranged, or if it is a side with the
-        bookkeeping parameter epsilon set to 1,
-        "premise" if it is a side of a premise only, else None."""
+        checked step; "relation" if it expands to the last checked step's right side, restates
+        a tied result it uses, is a checked step's equation rearranged, or is a side with the
+        bookkeeping parameter epsilon set to 1; "premise" if it is a side of a premise only;
+        else None."""
         checked = [s for s in self._steps if s.check is not Check.PREMISE]
         sides = {id(x) for s in checked for x in (s.lhs, s.rhs)}
         if any(rhs == x for s in checked for x in (s.lhs, s.rhs)) or id(rhs) in sides:
             return "step"
-        # the result's equation is a checked step's equation rearranged
-        if not isinstance(rhs, sp.MatrixBase) and any(
-            not isinstance(s.lhs, sp.MatrixBase) and sp.expand((lhs - rhs) - (s.lhs - s.rhs)) == 0
+        # a result it uses restated (that result rests on its own steps, and this one is
+        # tied only as well as that one is)
+        used = [self._session.derive(k) for k in dict.fromkeys(self._depends)]
+        if any(u.tie in ("step", "relation") and _same(u.rhs, rhs) for u in used):
+            return "relation"
+        # the result's equation is a checked step's equation rearranged (a step that solved
+        # for a symbol of the result's left side)
+        scalar = not isinstance(rhs, sp.MatrixBase) and not isinstance(lhs, sp.MatrixBase)
+        if scalar and any(
+            isinstance(s.lhs, sp.Symbol)
+            and s.lhs in lhs.free_symbols
+            and not isinstance(s.rhs, sp.MatrixBase)
+            and sp.expand((lhs - rhs) - (s.lhs - s.rhs)) == 0
             for s in checked
         ):
             return "relation"
@@ -303,6 +313,10 @@ class Derivation:
             gap = _sub(rhs, subs) - mapped - (differs_by if differs_by is not None else 0)
             if not is_zero(gap):
                 raise VerdictError(f"{where}: the stated relation to print fails by {sp.simplify(gap)}")
+
+
+def _same(a, b) -> bool:
+    return isinstance(a, sp.MatrixBase) == isinstance(b, sp.MatrixBase) and a == b
 
 
 def _expands_to_zero(expr) -> bool:

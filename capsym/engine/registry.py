@@ -21,7 +21,7 @@ from pathlib import Path
 import sympy as sp
 
 from capsym.engine.checks import Check, Outcome, run_check
-from capsym.engine.derivation import Derivation, DerivationFunction
+from capsym.engine.derivation import Derivation, DerivationFunction, VerdictError
 from capsym.engine.results import Result
 
 __all__ = ["Entry", "Session", "default_cache_path", "derivation", "entries"]
@@ -104,6 +104,7 @@ class Session:
             e = registry[key]
             stored = self._recall(key, e)
             if stored is not None:
+                _require_tie(stored)
                 self._results[key] = stored
                 self.recalled += 1
                 return stored
@@ -113,6 +114,7 @@ class Session:
             result = e.func(d)
             if result.key != key:
                 raise ValueError(f"derivation {key!r} returned result {result.key!r}")
+            _require_tie(result)
             self._results[key] = result
         return self._results[key]
 
@@ -174,6 +176,22 @@ class Session:
         with tmp.open("wb") as f:
             pickle.dump({**self._stored, **stored}, f, protocol=pickle.HIGHEST_PROTOCOL)
         tmp.replace(path)
+
+
+def _require_tie(result: Result) -> None:
+    """A registered result must be a side of a checked step or follow from one by a checked
+    relation; the results listed in ``capsym.sections.UNTIED`` are the known exceptions,
+    reported by ``capsym check``, and a listed result that is now tied must leave the list."""
+    from capsym.sections import UNTIED
+
+    tied = result.tie in ("step", "relation")
+    if not tied and result.key not in UNTIED:
+        raise VerdictError(
+            f"{result.key}: the result is neither a side of a checked step nor follows from one by a "
+            "checked relation (end the derivation with a step whose side it is)"
+        )
+    if tied and result.key in UNTIED:
+        raise VerdictError(f"{result.key} is tied to its steps now: remove it from capsym.sections.UNTIED")
 
 
 def _survives_pickling(result: Result) -> bool:

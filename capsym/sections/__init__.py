@@ -6,7 +6,7 @@
 
 import importlib
 
-__all__ = ["MODULES", "OWN", "PAPER", "load"]
+__all__ = ["MODULES", "OWN", "PAPER", "UNTIED", "load"]
 
 #: slug -> the paper's section title, in the paper's order
 PAPER = {
@@ -25,6 +25,50 @@ PAPER = {
 
 #: slugs of PAPER that are capsym's own (its solvers' mathematics), not sections of the review
 OWN = frozenset({"meniscus"})
+
+#: results not yet a side of a checked step (nor following from one by a checked relation):
+#: ``capsym check`` reports them as not proved; any other result that is not tied fails the
+#: check, and a listed result that becomes tied must leave the list
+UNTIED = frozenset(
+    {
+        "planar.trapping_energy",
+        "planar.multipoles",
+        "elongated.laplacian",
+        "elongated.far_field",
+        "elongated.pair_energy",
+        "elongated.torque",
+        "elongated.mirror_torque",
+        "elongated.approach",
+        "curved.host",
+        "curved.fixed_volume_energy",
+        "bipolar.fourier",
+        "bipolar.boundary_data",
+        "bipolar.mean_heights",
+        "asymptotics.host",
+        "asymptotics.outer_about_particle",
+        "asymptotics.overlap_orders",
+        "electrostatics.charged_inside",
+        "electrostatics.energy_terms",
+        "micropost.bessel_host",
+        "micropost.pinning",
+        "micropost.trajectory_pinned",
+        "experiments.pair_approach",
+        "greens.annulus_green",
+        "greens.image_split",
+        "greens.representation",
+        "repulsion.mode",
+        "repulsion.pinned_energy",
+        "repulsion.repulsive_range",
+        "repulsion.normalisation",
+        "claims.chain_energy",
+        "claims.far_field_dissipation",
+        "claims.contact_dissipation",
+        "claims.bond_strength",
+        "claims.disk_dissipation",
+        "claims.sphere_dissipation",
+        "claims.cylinder_dissipation",
+    }
+)
 
 #: modules of capsym.sections holding derivations, in the paper's order
 MODULES = (
