@@ -33,18 +33,47 @@ def _table(header, rows) -> str:
     return "\n".join(lines)
 
 
+def _timed(argv, env, cwd=None) -> tuple[float, float, str]:
+    """Wall and CPU seconds of a child process (CPU: user + system of the child and its
+    children), and its standard output."""
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    out = subprocess.run(argv, env=env, cwd=cwd, check=True, capture_output=True, text=True).stdout
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, out
+
+
 def check_speed() -> str:
-    """`capsym check` cold (empty cache) and warm (its cache filled)."""
+    """`capsym check` cold (empty caches) and warm (caches filled), with the checks and results
+    each recalled, and the test suite's time where capsym runs from a source checkout."""
+    from pathlib import Path
+
     rows = []
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "XDG_CACHE_HOME": cache}
-        for label in ("cold", "with cache"):
-            start = time.perf_counter()
-            subprocess.run(
-                [sys.executable, "-m", "capsym.cli", "check"], env=env, check=True, capture_output=True
+        for label in ("cold", "warm"):
+            wall, cpu, out = _timed([sys.executable, "-m", "capsym.cli", "check"], env)
+            lines = out.strip().splitlines()
+            summary = next((x for x in lines if " results derived, " in x), "")
+            counts = next((x for x in lines if x.startswith("checks: ")), "")
+            rows.append([f"`capsym check`, {label}", f"{wall:.1f} s", f"{cpu:.1f} s", f"{summary} {counts}"])
+    root = Path(__file__).resolve().parents[1]
+    if (root / "tests").is_dir() and (root / "pyproject.toml").exists():
+        env = {**os.environ, "PYTHONPATH": str(root)}
+        with tempfile.TemporaryDirectory() as cache:
+            env["XDG_CACHE_HOME"] = cache  # nothing recalled from the user's caches
+            wall, cpu, out = _timed(
+                [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"], env, cwd=root
             )
-            rows.append([f"`capsym check`, {label}", f"{time.perf_counter() - start:.1f} s"])
-    return _table(["run", "wall time"], rows)
+        last = out.strip().splitlines()[-1] if out.strip() else ""
+        rows.append(["`python -m pytest` (cold caches)", f"{wall:.1f} s", f"{cpu:.1f} s", last.strip("= ")])
+    else:
+        rows.append(["`python -m pytest`", "-", "-", "no source checkout (tests/ not found)"])
+    return _table(["run", "wall time", "CPU time", "what it did"], rows)
 
 
 def import_speed() -> str:
