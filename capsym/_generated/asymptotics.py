@@ -18,15 +18,12 @@ def disturbance_orders(r, phi, a, h, alpha, L0, Rm, psi):
 
     Arguments, in order: r, phi, a, h, alpha, L0, Rm, psi."""
     t0 = r**(-2.0)
-    t1 = 2*alpha
-    t2 = 2*phi
-    t3 = a**2*h
-    t4 = t0*numpy.cos(t2)
-    t5 = Rm*numpy.tan(psi)
+    t1 = 2*phi
+    t2 = Rm*numpy.tan(psi)
     out = numpy.empty(numpy.broadcast_shapes(numpy.shape(r), numpy.shape(phi), numpy.shape(a), numpy.shape(h), numpy.shape(alpha), numpy.shape(L0), numpy.shape(Rm), numpy.shape(psi)) + (3,))
-    out[..., 0] = t0*t3*numpy.sin(t1)*numpy.sin(t2) + t3*t4*numpy.cos(t1)
-    out[..., 1] = -1/2*a**4*t4*t5/L0**2
-    out[..., 2] = (1/3)*a**6*t5*numpy.cos(3*phi)/(L0**3*r**3)
+    out[..., 0] = a**2*h*t0*numpy.cos(2*alpha - t1)
+    out[..., 1] = -1/2*a**4*t0*t2*numpy.cos(t1)/L0**2
+    out[..., 2] = (1/3)*a**6*t2*numpy.cos(3*phi)/(L0**3*r**3)
     return out
 
 

@@ -18,12 +18,9 @@ def disturbance_orders_mp(r, phi, a, h, alpha, L0, Rm, psi):
 
     Arguments, in order: r, phi, a, h, alpha, L0, Rm, psi."""
     t0 = r**(-2)
-    t1 = 2*alpha
-    t2 = 2*phi
-    t3 = a**2*h
-    t4 = t0*mpmath.cos(t2)
-    t5 = Rm*mpmath.tan(psi)
-    return (t0*t3*mpmath.sin(t1)*mpmath.sin(t2) + t3*t4*mpmath.cos(t1), -mpmath.mpf(1)/mpmath.mpf(2)*a**4*t4*t5/L0**2, (mpmath.mpf(1)/mpmath.mpf(3))*a**6*t5*mpmath.cos(3*phi)/(L0**3*r**3),)
+    t1 = 2*phi
+    t2 = Rm*mpmath.tan(psi)
+    return (a**2*h*t0*mpmath.cos(2*alpha - t1), -mpmath.mpf(1)/mpmath.mpf(2)*a**4*t0*t2*mpmath.cos(t1)/L0**2, (mpmath.mpf(1)/mpmath.mpf(3))*a**6*t2*mpmath.cos(3*phi)/(L0**3*r**3),)
 
 
 def overlap_orders_mp(r, phi, a, L0, Rm, psi, Hm):
