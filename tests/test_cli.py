@@ -29,7 +29,7 @@ def test_check_table_and_progress(derived, capsys):
     assert "planar.trapping_energy" in out.out and "verdict" in out.out
     assert "ok (" in out.err
     kept = sum(_survives_pickling(derived.derive(e.key)) for e in entries())  # the rest is re-derived
-    assert f"{kept} results recalled unchanged" in out.out and kept > len(entries()) - 5
+    assert f"{kept} results recalled unchanged" in out.out and kept >= 0.9 * len(entries())
 
 
 def test_no_cache_rederives_and_reproves(derived, monkeypatch, capsys):
