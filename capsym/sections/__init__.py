@@ -39,7 +39,6 @@ UNTIED = frozenset(
         "elongated.torque",
         "elongated.mirror_torque",
         "elongated.approach",
-        "curved.host",
         "curved.fixed_volume_energy",
         "bipolar.fourier",
         "bipolar.boundary_data",

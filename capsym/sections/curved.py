@@ -81,7 +81,11 @@ def host(d: Derivation):
         2 * H0,
         rule="small-slope mean curvature: the Laplacian of the host is 2 H_0",
     )
-    field = host_field(psi)
+    field = d.step(
+        polar.subs({c1: H0 + dc0 / 2, c2: H0 - dc0 / 2}, simultaneous=True),
+        host_field(psi),
+        rule="in the mean curvature H_0 = (c_1 + c_2)/2 and the deviatoric Delta c_0 = c_1 - c_2",
+    )
     return d.result(
         h_host,
         field,
