@@ -81,19 +81,23 @@ class Claim:
     note: str
 
 
-def claims() -> list[Claim]:
+def claims(session=None) -> list[Claim]:
     """Every energy-scale number of the sections on experiments and curved interfaces.
 
     A thin view of the results ``claims.*`` of ``capsym check`` (module
     ``capsym.sections.claims``, at T = 298.15 K), where each is derived with its assumptions
-    and verdict; this imports SymPy.
+    and verdict; this imports SymPy.  ``session`` is a ``capsym.engine.Session``; by default
+    one with the caches of ``capsym check``, so that results already derived are recalled.
     """
     from capsym.engine import Session, Verdict, entries
+    from capsym.engine.registry import default_cache_path
     from capsym.sections import load
     from capsym.sections.claims import SUMMARY
 
     load()
-    session = Session()
+    own = session is None
+    if own:
+        session = Session(default_cache_path())
     out = []
     for entry in entries():
         if not entry.key.startswith("claims."):
@@ -102,4 +106,6 @@ def claims() -> list[Claim]:
         follows = {Verdict.AGREES: True, Verdict.UNDERSPECIFIED: None}.get(r.verdict, False)
         where = r.section if r.subsection is None else f"{r.section}: {r.subsection}"
         out.append(Claim(where, SUMMARY[entry.key], "; ".join(r.conditions), follows, r.reason or "follows"))
+    if own:
+        session.save()
     return out

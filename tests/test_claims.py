@@ -66,8 +66,8 @@ def test_disk_paths_ending_ten_radii_from_the_post_fall_short(session):
     assert float(r.rhs) < 1e5
 
 
-def test_units_view_keeps_its_claims():
-    verdicts = {c.printed: c.follows for c in units.claims()}
+def test_units_view_keeps_its_claims(session):
+    verdicts = {c.printed: c.follows for c in units.claims(session)}
     assert verdicts["microcylinders 7-10 um in diameter: gamma pi a^2 ~ 10^7 kT"] is False
     assert verdicts["typical surface tensions are roughly 10-20 kT/nm^2"] is True
     assert verdicts["10^3-10^4 kT of elastic energy for a chain of curvature (100 um)^-1"] is None

@@ -172,11 +172,11 @@ def test_cli_migrate_and_fit(tmp_path, capsys):
     assert "row 3" in capsys.readouterr().err
 
 
-def test_energy_scales():
+def test_energy_scales(session):
     assert units.tension_kT_per_nm2(72.0) == pytest.approx(72e-21 / (units.BOLTZMANN * 298.15))
     kappa = units.chain_rigidity(0.003, 0.070, 2.25e-6) / units.kT() / 1e-6
     assert 5.5e5 < kappa < 6.5e5
-    verdicts = {c.printed: c.follows for c in units.claims()}
+    verdicts = {c.printed: c.follows for c in units.claims(session)}
     assert verdicts["microcylinders 7-10 um in diameter: gamma pi a^2 ~ 10^7 kT"] is False
     e = units.particle_energies(a=5e-6, gamma=0.05, h=25e-9, dc0=1e3)
     assert e["coupling (pinned)"] == pytest.approx(2 * e["coupling (paper)"])
