@@ -68,7 +68,8 @@ def entries() -> list[Entry]:
     sections.load()
     rank = {f"capsym.sections.{name}": i for i, name in enumerate(sections.MODULES)}
     listed = list(_REGISTRY.values())
-    return sorted(listed, key=lambda e: (rank.get(e.func.__module__, len(rank)), listed.index(e)))
+    order = {e.key: i for i, e in enumerate(listed)}
+    return sorted(listed, key=lambda e: (rank.get(e.func.__module__, len(rank)), order[e.key]))
 
 
 def default_cache_path() -> Path:
@@ -91,6 +92,7 @@ class Session:
         self._cache: dict[str, list[str]] = _read_cache(cache, warn=True) if cache is not None else {}
         self._stored: dict[str, tuple[str, Result]] = _read_results(cache) if cache is not None else {}
         self.recalled = 0  # results recalled from the results cache
+        self._fresh: set[str] = set()  # results derived (not recalled) in this session
         self._on_disk = frozenset(self._cache)
         self.hits = 0  # checks recalled from the cache file
         self.repeats = 0  # checks recalled from earlier in this session
@@ -116,6 +118,7 @@ class Session:
                 raise ValueError(f"derivation {key!r} returned result {result.key!r}")
             _require_tie(result)
             self._results[key] = result
+            self._fresh.add(key)
         return self._results[key]
 
     def _recall(self, key: str, entry: Entry) -> Result | None:
@@ -166,10 +169,10 @@ class Session:
         tmp.write_text(json.dumps({**on_disk, **self._cache}, sort_keys=True))
         tmp.replace(self._cache_path)
         registry = {e.key: e for e in entries()}
-        stored = {
+        stored = {  # a recalled result is stored already, and survived its pickle
             k: (_source_key(registry[k].func.__module__), r)
             for k, r in self._results.items()
-            if k in registry and _survives_pickling(r)
+            if k in registry and k in self._fresh and _survives_pickling(r)
         }
         path = _results_path(self._cache_path)
         tmp = path.with_suffix(".tmp")
@@ -233,7 +236,8 @@ def _read_results(cache: Path) -> dict[str, tuple[str, Result]]:
     return data
 
 
-def _imports(path: Path) -> set[Path]:
+@functools.cache
+def _imports(path: Path) -> frozenset[Path]:
     """The capsym modules a source file imports (absolute ``capsym...`` imports)."""
     import ast
 
@@ -254,7 +258,7 @@ def _imports(path: Path) -> set[Path]:
                 ):
                     if candidate.exists():
                         found.add(candidate)
-    return found
+    return frozenset(found)
 
 
 @functools.cache
