@@ -57,7 +57,18 @@ _SYMBOLS = (
 )
 
 #: key -> a one-line summary, for capsym.units.claims
-SUMMARY: dict[str, str] = {}
+SUMMARY: dict[str, str] = {
+    "claims.tension_scale": "typical surface tensions are roughly 10-20 kT/nm^2",
+    "claims.cylinder_scale": "microcylinders 7-10 um in diameter: gamma pi a^2 ~ 10^7 kT",
+    "claims.chain_rigidity": "kappa = e1 gamma R^3 with e1 ~ 0.003, gamma = 70 mN/m, R = 2.25 um: about 6x10^5 kT um",
+    "claims.chain_energy": "10^3-10^4 kT of elastic energy for a chain of curvature (100 um)^-1",
+    "claims.far_field_dissipation": "energy dissipated in the far field (2.24 +- 0.67) x 10^5 kT",
+    "claims.contact_dissipation": "energy dissipated down to contact ~10^7 kT",
+    "claims.bond_strength": "typical capillary bond strengths ~10^5-10^7 kT",
+    "claims.disk_dissipation": "disks a = 5 um, h_p 25-30 nm: dissipation energies over paths > 10^5 kT",
+    "claims.sphere_dissipation": "microspheres: 6x10^3 < Delta E < 5x10^5 kT",
+    "claims.cylinder_dissipation": "microcylinders: energy dissipated along a trajectory > 10^7 kT",
+}
 
 
 def _symbols(expr):
@@ -105,7 +116,6 @@ def tension_scale(d: Derivation):
     value = d.step(
         rounded, sp.Matrix([10, 20]), rule="to the nearest 10 k_B T/nm^2, the precision of the claim"
     )
-    SUMMARY["claims.tension_scale"] = "typical surface tensions are roughly 10-20 kT/nm^2"
     return d.result(
         sp.Symbol(r"\gamma / (k_B T\,\mathrm{nm}^{-2})"),
         value,
@@ -132,7 +142,6 @@ def cylinder_scale(d: Derivation):
         sp.Matrix([_nearest_power(x) for x in scales]), sp.Matrix([9, 9]), rule="nearest power of ten"
     )
     oil = [_kT(OIL_WATER * sp.pi * a**2) for a in radii]
-    SUMMARY["claims.cylinder_scale"] = "microcylinders 7-10 um in diameter: gamma pi a^2 ~ 10^7 kT"
     return d.result(
         sp.Symbol(r"\log_{10}(\gamma \pi a^2 / k_B T)"),
         orders,
@@ -164,9 +173,6 @@ def chain_rigidity(d: Derivation):
         6 * 10**5,
         rule="e_1 = 0.003, gamma = 70 mN/m, R = 2.25 um, in k_B T um, to one significant figure as printed",
     )
-    SUMMARY["claims.chain_rigidity"] = (
-        "kappa = e1 gamma R^3 with e1 ~ 0.003, gamma = 70 mN/m, R = 2.25 um: about 6x10^5 kT um"
-    )
     return d.result(
         kappa / sp.Symbol(r"k_B T\,\mu\mathrm{m}"),
         rounded,
@@ -192,7 +198,6 @@ def chain_energy(d: Derivation):
     energies = sp.Matrix([per_um * ell1, per_um * ell2])
     short = _implied(d, per_um * ell1, ell1, 10**3, rule="the chain length that stores 10^3 k_B T")
     long = _implied(d, per_um * ell2, ell2, 10**4, rule="and 10^4 k_B T")
-    SUMMARY["claims.chain_energy"] = "10^3-10^4 kT of elastic energy for a chain of curvature (100 um)^-1"
     return d.result(
         sp.Symbol(r"E_{bend} / k_B T"),
         energies,
@@ -239,7 +244,6 @@ def far_field_dissipation(d: Derivation):
     amplitude = _implied(
         d, value, h, target, rule="the quadrupole amplitude that releases the measured energy"
     )
-    SUMMARY["claims.far_field_dissipation"] = "energy dissipated in the far field (2.24 +- 0.67) x 10^5 kT"
     return d.result(
         sp.Symbol(r"\Delta E_{far} / k_B T"),
         value,
@@ -265,7 +269,6 @@ def contact_dissipation(d: Derivation):
     released = _pair_at(d, _L_CYL).subs({GAMMA: AIR_WATER, A: _A_CYL})
     value = _kT(released)
     amplitude = _implied(d, value, h, 10**7, rule="the amplitude the far-field law would need at contact")
-    SUMMARY["claims.contact_dissipation"] = "energy dissipated down to contact ~10^7 kT"
     return d.result(
         sp.Symbol(r"\Delta E_{contact} / k_B T"),
         value,
@@ -291,7 +294,6 @@ def bond_strength(d: Derivation):
     energies = sp.Matrix([weak, strong])
     lo = _implied(d, weak, h_lo, 10**5, rule="the amplitude of a 10^5 k_B T bond")
     hi = _implied(d, strong, h_hi, 10**7, rule="and of a 10^7 k_B T bond")
-    SUMMARY["claims.bond_strength"] = "typical capillary bond strengths ~10^5-10^7 kT"
     return d.result(
         sp.Symbol(r"E_{bond} / k_B T"),
         energies,
@@ -342,9 +344,6 @@ def disk_dissipation(d: Derivation):
     d.step(sp.diff(value, Rm).subs(Rm, 10 * _A_DISK), 0, rule="over post radii it is largest at R_m = 10 a")
     best = value.subs(Rm, 10 * _A_DISK)
     to_contact = _kT(_dissipated(d, Rm + A)[0].subs({GAMMA: OIL_WATER, A: _A_DISK, h: 30 * NM, Rm: _A_DISK}))
-    SUMMARY["claims.disk_dissipation"] = (
-        "disks a = 5 um, h_p 25-30 nm: dissipation energies over paths > 10^5 kT"
-    )
     return d.result(
         sp.Symbol(r"\max_{R_m} \Delta E / k_B T"),
         best,
@@ -384,7 +383,6 @@ def sphere_dissipation(d: Derivation):
     released, _ = _dissipated(d, Rm + 10 * A)
     released = released.subs({GAMMA: OIL_WATER, A: _A_DISK, Rm: 10 * _A_DISK})
     energies, lo, hi = _implied_range(d, released, 6 * 10**3, 5 * 10**5)
-    SUMMARY["claims.sphere_dissipation"] = "microspheres: 6x10^3 < Delta E < 5x10^5 kT"
     return d.result(
         sp.Symbol(r"\Delta E / k_B T"),
         energies,
@@ -412,7 +410,6 @@ def cylinder_dissipation(d: Derivation):
     at_contact = _implied(
         d, _kT(contact), h, 10**7, rule="the same on a path to contact with a post of radius a"
     )
-    SUMMARY["claims.cylinder_dissipation"] = "microcylinders: energy dissipated along a trajectory > 10^7 kT"
     return d.result(
         sp.Symbol(r"\Delta E / k_B T"),
         value,
