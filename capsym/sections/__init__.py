@@ -46,7 +46,6 @@ UNTIED = frozenset(
         "asymptotics.host",
         "asymptotics.outer_about_particle",
         "asymptotics.overlap_orders",
-        "electrostatics.charged_inside",
         "electrostatics.energy_terms",
         "micropost.bessel_host",
         "micropost.pinning",

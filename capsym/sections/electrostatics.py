@@ -444,9 +444,14 @@ def charged_potential(d: Derivation):
 
 @_charged("electrostatics.charged_inside", title="Potential inside the charged disk")
 def charged_inside(d: Derivation):
-    inside, _ = _charged_parts()
+    inside, outside = _charged_parts()
     d.step(laplacian_polar(inside, evaluate=False), 0, rule="psi_inside is harmonic")
     d.step(sp.Subs(inside, R, 0), 0, rule="and finite at the centre, so it is r^2 times the edge mode")
+    inside = d.step(
+        (R / A) ** 2 * sp.Subs(outside, R, A),
+        qp * R**2 / A**2 * sp.cos(2 * PHI),
+        rule="the edge value of the outer potential, continued inside as (r/a)^2 (the regular cos 2phi mode)",
+    )
     return d.result(
         sp.Symbol(r"\psi^{inside}"),
         inside,
