@@ -43,7 +43,6 @@ UNTIED = frozenset(
         "bipolar.fourier",
         "bipolar.boundary_data",
         "bipolar.mean_heights",
-        "asymptotics.host",
         "asymptotics.outer_about_particle",
         "asymptotics.overlap_orders",
         "electrostatics.energy_terms",

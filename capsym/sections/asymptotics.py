@@ -221,11 +221,26 @@ def _micropost_coefficients(order: int = 2) -> list[sp.Expr]:
 
 @_asymptotics("asymptotics.host", title="The interface near a circular micropost", label="host-1")
 def host(d: Derivation):
-    h = d.premise(
+    c1, c2 = sp.symbols("C_1 C_2", real=True)
+    general = d.premise(
         sp.Symbol("h_{host}"),
+        c1 + c2 * sp.log(L / Rm),
+        rule="within a few post radii (L << l_c) the host solves Laplace's equation about the post: the "
+        "axisymmetric harmonics are a constant and the logarithm (the Bessel solution's limit, section Curved interface)",
+    )
+    slope_c = d.solve(
+        sp.Eq(sp.diff(general, L).subs(L, Rm), -sp.tan(psi)),
+        c2,
+        rule="slope -tan(psi) at the post's edge L = R_m",
+        solution=-Rm * sp.tan(psi),
+    )
+    height_c = d.solve(
+        sp.Eq(general.subs(L, Rm), Hm), c1, rule="pinned at height H_m on the post's edge", solution=Hm
+    )
+    h = d.step(
+        sp.Subs(general, (c1, c2), (height_c, slope_c)),
         micropost_host(),
-        rule="within a few post radii (L << l_c) the host solves Laplace's equation with h = H_m and slope "
-        "-tan(psi) at the post's edge L = R_m: the logarithm (the Bessel solution's limit, section Curved interface)",
+        rule="the host with its constants",
     )
     d.step(laplacian_polar(h, r=L, evaluate=False), 0, rule="h is harmonic")
     d.step(sp.Subs(h, L, Rm), Hm, rule="pinned at height H_m on the post's edge")
