@@ -93,6 +93,11 @@ class Session:
         self._stored: dict[str, tuple[str, Result]] = _read_results(cache) if cache is not None else {}
         self.recalled = 0  # results recalled from the results cache
         self._fresh: set[str] = set()  # results derived (not recalled) in this session
+        if cache is not None:
+            # the sources' keys as the session starts, close to when the modules were imported:
+            # a file edited during a long run must not stamp results derived from its old text
+            for module in {e.func.__module__ for e in entries()}:
+                _source_key(module)
         self._on_disk = frozenset(self._cache)
         self.hits = 0  # checks recalled from the cache file
         self.repeats = 0  # checks recalled from earlier in this session
