@@ -21,7 +21,7 @@ from pathlib import Path
 import sympy as sp
 
 from capsym.engine.checks import Check, Outcome, run_check
-from capsym.engine.derivation import Derivation, DerivationFunction
+from capsym.engine.derivation import Derivation, DerivationFunction, VerdictError
 from capsym.engine.results import Result
 
 __all__ = ["Entry", "Session", "default_cache_path", "derivation", "entries"]
@@ -68,7 +68,8 @@ def entries() -> list[Entry]:
     sections.load()
     rank = {f"capsym.sections.{name}": i for i, name in enumerate(sections.MODULES)}
     listed = list(_REGISTRY.values())
-    return sorted(listed, key=lambda e: (rank.get(e.func.__module__, len(rank)), listed.index(e)))
+    order = {e.key: i for i, e in enumerate(listed)}
+    return sorted(listed, key=lambda e: (rank.get(e.func.__module__, len(rank)), order[e.key]))
 
 
 def default_cache_path() -> Path:
@@ -91,6 +92,12 @@ class Session:
         self._cache: dict[str, list[str]] = _read_cache(cache, warn=True) if cache is not None else {}
         self._stored: dict[str, tuple[str, Result]] = _read_results(cache) if cache is not None else {}
         self.recalled = 0  # results recalled from the results cache
+        self._fresh: set[str] = set()  # results derived (not recalled) in this session
+        if cache is not None:
+            # the sources' keys as the session starts, close to when the modules were imported:
+            # a file edited during a long run must not stamp results derived from its old text
+            for module in {e.func.__module__ for e in entries()}:
+                _source_key(module)
         self._on_disk = frozenset(self._cache)
         self.hits = 0  # checks recalled from the cache file
         self.repeats = 0  # checks recalled from earlier in this session
@@ -104,6 +111,7 @@ class Session:
             e = registry[key]
             stored = self._recall(key, e)
             if stored is not None:
+                _require_tie(stored)
                 self._results[key] = stored
                 self.recalled += 1
                 return stored
@@ -113,7 +121,9 @@ class Session:
             result = e.func(d)
             if result.key != key:
                 raise ValueError(f"derivation {key!r} returned result {result.key!r}")
+            _require_tie(result)
             self._results[key] = result
+            self._fresh.add(key)
         return self._results[key]
 
     def _recall(self, key: str, entry: Entry) -> Result | None:
@@ -164,16 +174,32 @@ class Session:
         tmp.write_text(json.dumps({**on_disk, **self._cache}, sort_keys=True))
         tmp.replace(self._cache_path)
         registry = {e.key: e for e in entries()}
-        stored = {
+        stored = {  # a recalled result is stored already, and survived its pickle
             k: (_source_key(registry[k].func.__module__), r)
             for k, r in self._results.items()
-            if k in registry and _survives_pickling(r)
+            if k in registry and k in self._fresh and _survives_pickling(r)
         }
         path = _results_path(self._cache_path)
         tmp = path.with_suffix(".tmp")
         with tmp.open("wb") as f:
             pickle.dump({**self._stored, **stored}, f, protocol=pickle.HIGHEST_PROTOCOL)
         tmp.replace(path)
+
+
+def _require_tie(result: Result) -> None:
+    """A registered result must be a side of a checked step or follow from one by a checked
+    relation; the results listed in ``capsym.sections.UNTIED`` are the known exceptions,
+    reported by ``capsym check``, and a listed result that is now tied must leave the list."""
+    from capsym.sections import UNTIED
+
+    tied = result.tie in ("step", "relation")
+    if not tied and result.key not in UNTIED:
+        raise VerdictError(
+            f"{result.key}: the result is neither a side of a checked step nor follows from one by a "
+            "checked relation (end the derivation with a step whose side it is)"
+        )
+    if tied and result.key in UNTIED:
+        raise VerdictError(f"{result.key} is tied to its steps now: remove it from capsym.sections.UNTIED")
 
 
 def _survives_pickling(result: Result) -> bool:
@@ -215,7 +241,8 @@ def _read_results(cache: Path) -> dict[str, tuple[str, Result]]:
     return data
 
 
-def _imports(path: Path) -> set[Path]:
+@functools.cache
+def _imports(path: Path) -> frozenset[Path]:
     """The capsym modules a source file imports (absolute ``capsym...`` imports)."""
     import ast
 
@@ -236,7 +263,7 @@ def _imports(path: Path) -> set[Path]:
                 ):
                     if candidate.exists():
                         found.add(candidate)
-    return found
+    return frozenset(found)
 
 
 @functools.cache
