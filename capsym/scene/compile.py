@@ -60,6 +60,7 @@ from capsym import pair as pairs
 from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.meniscus.heights import Constant, Undulation, _Sum
+from capsym.scene import three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
 __all__ = ["Model", "compile"]
@@ -69,10 +70,13 @@ _ORDERS = (4, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26)
 #: is computed for a / r <= 1/4
 _NEGLECT_MIN = 4.0
 _THREE_BODY = 72 * math.pi
-_SHARES = {"host": 0.2, "post": 0.2, "neglected": 0.2, "pairs": 0.2, "three-body": 0.2, "clusters": 0.1}
+#: the tolerance's split; the three-body rest and the post's reflections are the hardest to meet
+_SHARES = {"host": 0.1, "post": 0.25, "neglected": 0.15, "pairs": 0.1, "three-body": 0.3, "clusters": 0.1}
 #: candidate cluster thresholds, in sizes (centre distance)
 _CLUSTER_RADII = (2.2, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 11.0, 16.0)
 _MAX_CLUSTER = 40
+#: the most triples whose three-body term is computed (memory: about 200 bytes each)
+_MAX_TRIPLES = 2_000_000
 #: scenes up to this many particles enumerate every pair
 _ALL_PAIRS = 64
 
@@ -623,7 +627,30 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     must = ~neglected & ~law
     g_tail = 0.0 if rc >= span else float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
     groups, chosen = [], None
-    for radius in (None, *_CLUSTER_RADII, math.inf):
+    # free circles of one kind far enough apart: the three-body term computed, the rest bounded
+    three = None
+    if prep.ok.all() and not must.any() and n > 2:
+        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+        rest = three_body.rest_bound(
+            prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=min(prep.a.max() / rc, 0.25)
+        )
+        # the triples computed: both pairs closer than r3, grown until the others' bound fits
+        r3 = 8 * prep.a.max()
+        while True:
+            near = r < r3
+            deg = np.bincount(np.concatenate([i_idx[near], j_idx[near]]), minlength=n)
+            if np.sum(deg * (deg - 1) // 2) > _MAX_TRIPLES:
+                break
+            uncomputed = three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail)
+            if rest + uncomputed <= share["three-body"] * 0.9:  # the modes' tail comes on top
+                tri = three_body.triples(n, i_idx[near], j_idx[near])
+                three = {"triples": tri, "rest": rest, "uncomputed": uncomputed, "radius": r3}
+                chosen = "none: the three-body term is computed"
+                break
+            if r3 >= rc:
+                break
+            r3 *= 1.5
+    for radius in () if three is not None else (None, *_CLUSTER_RADII, math.inf):
         if radius is None:
             edges = must
         elif math.isfinite(radius):
@@ -653,7 +680,14 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         spent["post"] = max(acc, 0.0) ** 2  # (sum_k sqrt(B_k))^2: each reflection and its cross terms
     cluster_of = _labels(n, groups)
     in_cluster = cluster_of[i_idx] == cluster_of[j_idx]
-    spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail)
+    if three is None:
+        spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail)
+    else:
+        ci, cj, ck = three["triples"]
+        inside = (cluster_of[ci] == cluster_of[cj]) & (cluster_of[ci] == cluster_of[ck])
+        ci, cj, ck = ci[~inside], cj[~inside], ck[~inside]
+        E3, grad3, W3, mode_tail = three_body.energy(prep.z, prep.a, prep.Q - prep.Qhost, ci, cj, ck)
+        spent["three-body"] = three["rest"] + three["uncomputed"] + mode_tail
     t1 = time.perf_counter()
 
     # pairs kept: series at the lowest order within each pair's share, else exact
@@ -697,6 +731,11 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             np.add.at(T, k, -2 * np.real(W * (-2j) * prep.Q[k]))
         counts[m] = len(idx)
     spent["pairs"] = pair_err
+    if three is not None:
+        E += E3
+        F -= grad3 + 2 * np.real(W3 * -prep.dQhost[:, 0]) + 2j * np.real(W3 * -prep.dQhost[:, 1])
+        T -= 2 * np.real(W3 * (-2j) * prep.Q)
+        counts["three-body triples"] = len(ci)
 
     # cluster solves: replace their members' host terms and intra-cluster pairs
     clusters = []

@@ -1,0 +1,103 @@
+"""The three-body term of free quadrupoles and the bound on the rest, against the meniscus solver."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from capsym.meniscus import Circle, Particle, quadrupole, solve
+from capsym.scene import Scene, compile
+from capsym.scene import three_body as tb
+
+ELL, GAMMA = 1e-5, 0.072
+
+
+def _non_additive(zs, hs, als):
+    ps = [
+        Particle(Circle((z.real, z.imag), 1.0), quadrupole(h, al))
+        for z, h, al in zip(zs, hs, als, strict=True)
+    ]
+    whole = solve(ps, tol=1e-13).energy
+    pairs = sum(solve([ps[i], ps[j]], tol=1e-13).energy for i, j in itertools.combinations(range(len(ps)), 2))
+    return whole - pairs
+
+
+def _all(n):
+    i, j = np.triu_indices(n, 1)
+    return i, j
+
+
+@pytest.mark.parametrize("side", [3.2, 4.0, 6.0, 9.0])
+def test_three_body_term_on_triangles(side):
+    """E_3 is the non-additive energy to the rest's bound, which falls faster (L^-12 against L^-8)."""
+    rng = np.random.default_rng(int(side * 10))
+    zs = np.array([0, side, side * np.exp(1j * (np.pi / 3 + rng.normal(0, 0.2)))])
+    hs, als = rng.uniform(0.05, 0.12, 3) * rng.choice([-1, 1], 3), rng.uniform(0, np.pi, 3)
+    Q = hs * np.exp(-2j * als)
+    a = np.ones(3)
+    E3, *_ = tb.energy(zs, a, Q, *tb.triples(3, *_all(3)))
+    i, j = _all(3)
+    r = np.abs(zs[j] - zs[i])
+    rest = tb.rest_bound(a, np.abs(Q), i, j, r)
+    exact = _non_additive(zs, hs, als)
+    assert abs(exact - E3) <= rest
+    if side >= 6:
+        assert rest < 0.3 * abs(E3)  # the term computed is the larger part
+
+
+def test_three_body_gradients():
+    """Forces and the Wirtinger derivative of E_3 against central differences."""
+    rng = np.random.default_rng(3)
+    n = 5
+    z = rng.uniform(-8, 8, n) + 1j * rng.uniform(-8, 8, n)
+    a = rng.uniform(0.8, 1.2, n)
+    Q = rng.normal(size=n) + 1j * rng.normal(size=n)
+    tri = tb.triples(n, *_all(n))
+    _, grad, W, _ = tb.energy(z, a, Q, *tri)
+    step = 1e-6
+    for k in range(n):
+        e = np.zeros(n, complex)
+        e[k] = step
+        dx = (tb.energy(z + e, a, Q, *tri)[0] - tb.energy(z - e, a, Q, *tri)[0]) / (2 * step)
+        dy = (tb.energy(z + 1j * e, a, Q, *tri)[0] - tb.energy(z - 1j * e, a, Q, *tri)[0]) / (2 * step)
+        assert grad[k] == pytest.approx(dx + 1j * dy, rel=1e-6, abs=1e-12)
+        # dE = 2 Re(W dQ): a real step in Q gives 2 Re W, an imaginary one -2 Im W
+        dqr = (tb.energy(z, a, Q + e, *tri)[0] - tb.energy(z, a, Q - e, *tri)[0]) / (2 * step)
+        dqi = (tb.energy(z, a, Q + 1j * e, *tri)[0] - tb.energy(z, a, Q - 1j * e, *tri)[0]) / (2 * step)
+        assert 2 * W[k].real == pytest.approx(dqr, rel=1e-6, abs=1e-12)
+        assert -2 * W[k].imag == pytest.approx(dqi, rel=1e-6, abs=1e-12)
+
+
+def test_random_spread_scenes_within_the_computed_three_body_bound():
+    """3 to 6 free disks at least 3.2 radii apart: no cluster solve, and the error within the bound."""
+    rng = np.random.default_rng(11)
+    seen = 0
+    for _ in range(6):
+        n = int(rng.integers(3, 7))
+        centres = []
+        while len(centres) < n:
+            c = rng.uniform(-2.2 * n, 2.2 * n, 2)
+            if all(np.hypot(*(c - d)) > 3.2 for d in centres):
+                centres.append(c)
+        hs, als = rng.uniform(-0.02, 0.02, n), rng.uniform(0, np.pi, n)
+        ref = solve(
+            [
+                Particle(Circle(tuple(c), 1.0), quadrupole(h, al))
+                for c, h, al in zip(centres, hs, als, strict=True)
+            ],
+            tol=1e-13,
+        )
+        ps = [
+            Particle(Circle(tuple(np.asarray(c) * ELL), ELL), quadrupole(h * ELL, al))
+            for c, h, al in zip(centres, hs, als, strict=True)
+        ]
+        for tol in (1e-4, 1e-7):
+            m = compile(Scene(ps, gamma=GAMMA), tol=tol, relative=True)
+            err = abs(m.energy() / (GAMMA * ELL**2) - ref.energy)
+            assert err <= m.error_bound / (GAMMA * ELL**2), (n, tol, m.pairs)
+            if not m.clusters:
+                seen += 1
+                assert m.pairs["three-body triples"] > 0
+                f = m.forces() / (GAMMA * ELL)
+                assert np.allclose(f, ref.forces, atol=1e-3 * np.abs(ref.forces).max())
+    assert seen >= 4  # at 1e-4 and some at 1e-7 no cluster solve is needed
