@@ -60,7 +60,7 @@ from capsym import pair as pairs
 from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.meniscus.heights import Constant, Undulation, _Sum
-from capsym.scene import three_body
+from capsym.scene import host_modes, post_reflection, three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
 __all__ = ["Model", "compile"]
@@ -663,8 +663,19 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         groups, chosen = trial, radius
         if _three_body(prep, qe, i_idx, j_idx, r, _labels(n, groups), g_tail) <= share["three-body"]:
             break
-    # the post: particles whose reflection bound does not fit are solved with it
-    if isinstance(iface, Micropost):
+    # the post: its reflection computed where the particles are free circles that need no
+    # cluster, else particles whose reflection bound does not fit are solved with it
+    post = None
+    if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any():
+        c = complex(*iface.centre) / ell
+        Rm, Rring = iface.Rm / ell, iface.Rring / ell
+        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+        rest_p = post_reflection.rest_bound(
+            prep.a, qe, i_idx, j_idx, r, np.abs(prep.z - c), Rm, Rring, tail_row, min(prep.a.max() / rc, 0.25)
+        )
+        if rest_p <= share["post"] * 0.9:  # the modes' tail comes on top
+            post = {"centre": c, "Rm": Rm, "Rring": Rring, "rest": rest_p}
+    if isinstance(iface, Micropost) and post is None:
         member = np.zeros(n, bool)
         for g in groups:
             member[g] = True
@@ -679,6 +690,38 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             groups = _merge(groups, post_members)
         spent["post"] = max(acc, 0.0) ** 2  # (sum_k sqrt(B_k))^2: each reflection and its cross terms
     cluster_of = _labels(n, groups)
+    hi = None
+    if isinstance(iface, Micropost) and prep.ok.all():
+        # the host's modes n >= 3 about each particle: their direct interactions computed for
+        # the pairs closer than r_hi (on the log host), the rest of their interactions bounded
+        c = complex(*iface.centre) / ell
+        s_post = iface.Rm * math.tan(iface.psi) / ell
+        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+        L_post = np.abs(prep.z - c)
+        args = (prep.a, prep.Q - prep.Qhost, qe, i_idx, j_idx, r, prep.z, c, s_post, iface.Rm / ell)
+        kw = {"tail_row": tail_row, "t_tail": min(prep.a.max() / rc, 0.25)}
+        best = (math.inf, None)
+        radii = (0.0,) if math.isfinite(iface.lc) else (0.0, 12.0, 24.0, 48.0, math.inf)
+        for r_hi in radii:
+            near = r < r_hi * prep.a.max()
+            b = host_modes.bound(*args, iface.Rring / ell, **kw, computed=near)
+            if near.any() and math.isfinite(b):
+                b += host_modes.direct_tail(prep.a, qe, i_idx[near], j_idx[near], r[near], L_post, s_post)
+            if b < best[0]:
+                best = (b, near)
+            if b <= share["host"] * 0.5:
+                break
+        b, near = best
+        host_info["host modes n >= 3 in interactions"] = (
+            "not bounded (particles closer than 3 radii, or a / L above 1/2)"
+            if not math.isfinite(b)
+            else f"direct terms computed for {int(near.sum())} pairs, the rest bounded"
+            + (" (the log host's modes: lc is finite)" if math.isfinite(iface.lc) else "")
+        )
+        if math.isfinite(b):
+            spent["host"] += b
+            if near.any():
+                hi = (c, s_post, near)
     in_cluster = cluster_of[i_idx] == cluster_of[j_idx]
     if three is None:
         spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail)
@@ -731,6 +774,23 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             np.add.at(T, k, -2 * np.real(W * (-2j) * prep.Q[k]))
         counts[m] = len(idx)
     spent["pairs"] = pair_err
+    if hi is not None:
+        c, s_post, near = hi
+        Qe = prep.Q - prep.Qhost
+        D = host_modes.data(prep.z, prep.a, Qe, c, s_post)
+        Eh, gradh, Wh = host_modes.direct(prep.z, prep.a, D, c, i_idx[near], j_idx[near])
+        E += Eh
+        F -= gradh + 2 * np.real(Wh * -prep.dQhost[:, 0]) + 2j * np.real(Wh * -prep.dQhost[:, 1])
+        T -= 2 * np.real(Wh * (-2j) * prep.Q)
+        counts["host modes (pairs)"] = int(near.sum())
+    if post is not None:
+        Ep, gradp, Wp, tail_p = post_reflection.energy(
+            prep.z, prep.a, prep.Q - prep.Qhost, post["centre"], post["Rm"], post["Rring"]
+        )
+        spent["post"] = post["rest"] + tail_p
+        E += Ep
+        F -= gradp + 2 * np.real(Wp * -prep.dQhost[:, 0]) + 2j * np.real(Wp * -prep.dQhost[:, 1])
+        T -= 2 * np.real(Wp * (-2j) * prep.Q)
     if three is not None:
         E += E3
         F -= grad3 + 2 * np.real(W3 * -prep.dQhost[:, 0]) + 2j * np.real(W3 * -prep.dQhost[:, 1])

@@ -1,0 +1,208 @@
+"""A bound on the interactions of each particle's higher host modes, which the model leaves out.
+
+Around a post the log host -s ln|w| (s = R_m tan psi) has about particle k, at distance L_k
+from the post's centre, the modes n >= 3 with coefficients beta_n = -s (-1)^(n + 1) / (n w_k^n);
+a free particle cancels them on its contact line, so its disturbance carries, besides its
+effective quadrupole, the data D_n = -beta_n a^n, |D_n| = s (a / L)^n / n, and the outgoing
+multipoles alpha_n = -conj(beta_n) a^(2n).  Their own energy is in the host term
+(pi s^2 [-ln(1 - x) - x - x^2 / 2], x = (a / L)^2); their interactions with the other
+particles and the post are not modelled, and this module bounds them.
+
+With data in every mode the interaction energy is -pi sum_k sum_m m a_k^m Re(conj(D_km) beta_m^(k))
+(``capsym.scene.three_body`` for mode 2), so a path ending at k in mode m >= 3 weighs
+pi s (a_k / L_k)^m |beta_m^(k)| a_k^m.  In the norm of ``capsym.scene.three_body`` the higher
+modes start with sup_n s (a / L)^n / (n lam^(n - 2)) = s (a / L)^3 / (3 lam) (a / L < lam).  The
+bound is the sum over every path of hops (``capsym.scene.post_reflection.graph``) of
+(end weight) x (gains) x (start norm), less the paths that start and end in mode 2 (the
+model's own): p = 0 and 1 hops exactly, the rest by the spectral-norm series.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from capsym.scene import post_reflection as pr
+from capsym.scene import three_body as tb
+
+#: end modes m summed; the rest bounded geometrically
+MODES = 20
+_DEBUG = False
+
+
+def _sum_modes(x, y, first):
+    """sum_{m >= 3} x^m S_first(m, y), S_2 = y [(1 - y)^-(m + 1) - 1], S_1 = y (1 - y)^-(m + 1);
+    the modes beyond MODES by a geometric series in x / (1 - y) (inf where it diverges)."""
+    total = np.zeros_like(x)
+    for m in range(3, MODES + 1):
+        S = y * ((1 - y) ** (-(m + 1)) - (1.0 if first == 2 else 0.0))
+        total += x**m * S
+    w = x / (1 - y)
+    tail = np.where(w < 1, y / (1 - y) * w ** (MODES + 1) / (1 - np.minimum(w, 0.999)), np.inf)
+    return total + tail
+
+
+def bound(a, Q, qe, i_idx, j_idx, r, z, centre, s, Rm, Rring, tail_row=0.0, t_tail=0.25, computed=None):
+    """Bound (gamma L^2) on every interaction that involves a particle's host modes n >= 3.
+
+    ``Q``: effective quadrupoles (complex), ``qe`` = |Q|; ``z`` centres, ``centre`` the post's,
+    ``s`` = R_m tan psi, all in the scaled lengths; ``computed`` marks the pairs whose direct
+    terms (``direct``) are in the energy, left out of the first term here.  Returns inf where the
+    series do not converge.
+    """
+    from scipy.sparse import coo_matrix
+
+    n = len(a)
+    lam, mu = tb.LAMBDA, pr.MU
+    d = np.abs(z - centre)
+    u = a / d  # a / L
+    if np.max(u) >= lam:
+        return math.inf
+    built = pr.graph(a, i_idx, j_idx, r, d, Rm, Rring)
+    if built is None:
+        return math.inf
+    M, F = built
+    size = M.shape[0]
+    # end weights: mode 2 (the model's quadrupole) and the higher modes
+    Eq = F.multiply(np.concatenate([2 * math.pi * qe, [0.0, 0.0]])[:, None]).tocsr()
+    rows, cols, vals = [], [], []
+    rows0, cols0, vals0 = [], [], []  # the direct terms not computed
+    keep = np.ones(len(r), bool) if computed is None else ~computed
+    for ki, ii in ((j_idx, i_idx), (i_idx, j_idx)):  # end k, source i
+        x = u[ki] * a[ki] / r
+        y = lam * a[ii] / r
+        rows.append(ki)
+        cols.append(ii)
+        vals.append(math.pi * s * lam**-2 * _sum_modes(x, y, 2))
+        rows0.append(ki[keep])
+        cols0.append(ii[keep])
+        vals0.append(vals[-1][keep])
+    k = np.arange(n)
+    # from the post's multipoles (weight mu, modes >= 1) and from its mean
+    y = mu * Rm / d
+    rows.append(k)
+    cols.append(np.full(n, n))
+    vals.append(math.pi * s * mu**-2 * _sum_modes(u * u, y, 1))
+    if math.isfinite(Rring):
+        Lam = math.log(Rring / Rm)
+        x = u * u
+        rows.append(k)
+        cols.append(np.full(n, n + 1))
+        vals.append(math.pi * s / Lam * x**3 / 3 / (1 - x))
+    v = np.concatenate(vals)
+    if np.any(~np.isfinite(v)):
+        return math.inf
+    Eh = coo_matrix((v, (np.concatenate(rows), np.concatenate(cols))), shape=(size, size)).tocsr()
+    q = np.concatenate([qe, [0.0, 0.0]])
+    qh = np.concatenate([s * u**3 / (3 * lam), [0.0, 0.0]])
+    E_all, x_all = Eq + Eh, q + qh
+    ones = np.ones(size)
+    # direct terms (no hop) of the pairs not computed: their end weights, both kinds of end
+    r0, c0 = np.concatenate(rows0), np.concatenate(cols0)
+    fq0 = np.concatenate(
+        [
+            2 * math.pi * qe[ki[keep]] * tb._last_hop(a[ii[keep]] / r[keep], a[ki[keep]] / r[keep])
+            for ki, ii in ((j_idx, i_idx), (i_idx, j_idx))
+        ]
+    )
+    Eq0 = coo_matrix((fq0, (r0, c0)), shape=(size, size)).tocsr()
+    Eh0 = coo_matrix((np.concatenate(vals0), (r0, c0)), shape=(size, size)).tocsr()
+    low = float(ones @ ((Eq0 + Eh0) @ x_all) - ones @ (Eq0 @ q))
+    low += float(ones @ (E_all @ (M @ x_all)) - ones @ (Eq @ (M @ q)))
+    k_inf, k_one, tau = pr.norms(M, tail_row, t_tail)
+    rho = math.sqrt((k_inf + tau) * (k_one + tau))
+    if rho >= 1 or k_inf + tau >= 1:
+        return math.inf
+    rest = float(np.linalg.norm(E_all.T @ ones) * np.linalg.norm(M @ (M @ x_all)) / (1 - rho))
+    # pairs not enumerated, in the inf-norm: their end weights are below tau times the largest
+    e_inf = float(np.max(np.asarray(E_all.sum(axis=1)).ravel()))
+    e_tau = tau * (2 * math.pi * float(qe.max()) + math.pi * s * float(np.max(u)) ** 3)
+    xk, x0 = k_inf + tau, k_inf
+    missing = max(0.0, n * float(x_all.max()) * ((e_inf + e_tau) / (1 - xk) - e_inf / (1 - x0)))
+    if _DEBUG:
+        p0 = float(ones @ (E_all @ x_all) - ones @ (Eq @ q))
+        print("host modes: p0", p0, "p1", low - p0, "rest", rest, "missing", missing)
+    return max(low, 0.0) + rest + missing
+
+
+#: modes of the host's disturbance computed in the direct interactions (the rest bounded)
+DIRECT_MODES = 8
+
+
+def data(z, a, Qe, centre, s, modes=DIRECT_MODES):
+    """(N, modes + 1) complex: column 2 the effective quadrupole, column n >= 3 the data
+    D_n = s (-1)^(n + 1) a^n / (n w^n), w = z - centre (columns 0, 1 unused)."""
+    w = z - centre
+    D = np.zeros((len(z), modes + 1), complex)
+    D[:, 2] = Qe
+    for n in range(3, modes + 1):
+        D[:, n] = s * (-1) ** (n + 1) * a**n / (n * w**n)
+    return D
+
+
+def direct(z, a, D, centre, i_idx, j_idx):
+    """The direct interactions (no reflection) between the data of every mode 2..DIRECT_MODES
+    of each pair, less the quadrupole-quadrupole term (the pair solution's own):
+
+        sum over ends k and sources j of -pi sum_{m, n} m a_k^m Re(conj(D_km) alpha_jn (-1)^m
+        C(n + m - 1, m) d^-(n + m)),  alpha_jn = conj(D_jn) a_j^n,  d = z_k - z_j.
+
+    Returns E, the gradient dE/dx + i dE/dy (N,), dE/dQ (N,) (through column 2)."""
+    n_all = len(z)
+    modes = D.shape[1] - 1
+    E = 0.0
+    grad = np.zeros(n_all, complex)
+    W = np.zeros(n_all, complex)
+    w = z - centre
+    for src, end in ((i_idx, j_idx), (j_idx, i_idx)):
+        d = z[end] - z[src]
+        inv = 1 / d
+        wk, wj = np.conj(w[end]), np.conj(w[src])
+        for m in range(2, modes + 1):
+            for n in range(2, modes + 1):
+                if m == n == 2:
+                    continue
+                p = n + m
+                K = -math.pi * m * (-1) ** m * math.comb(n + m - 1, m)
+                geo = K * a[end] ** m * a[src] ** n * inv**p
+                G = np.conj(D[end, m]) * np.conj(D[src, n]) * geo
+                E += float(np.sum(G.real))
+                ge = np.conj(-p * G * inv)
+                gs = np.conj(p * G * inv)
+                if m >= 3:
+                    ge = ge - m * G / wk
+                if n >= 3:
+                    gs = gs - n * G / wj
+                np.add.at(grad, end, ge)
+                np.add.at(grad, src, gs)
+                if m == 2:  # E = Re(G), G linear in conj(Q_end): dE/dQ_end = conj(G / conj(Q_end)) / 2
+                    np.add.at(W, end, np.conj(np.conj(D[src, n]) * geo) / 2)
+                if n == 2:
+                    np.add.at(W, src, np.conj(np.conj(D[end, m]) * geo) / 2)
+    return E, grad, W
+
+
+def direct_tail(a, qe, i_idx, j_idx, r, L, s, modes=DIRECT_MODES, top=14):
+    """Bound on the direct terms with a mode above ``modes``, both orientations: summed to
+    ``top``, and beyond it with |D_n| <= sigma (a / L)^n / n (sigma = max(s, 2 |Q| L^2 / a^2)) and
+    C(n + m - 1, m) <= 2^(n + m): each pair's rest is below 2 pi sigma^2 (2 X)^(top + 1) / (1 - 2 X)^2,
+    X = max a^2 / (L r)."""
+    if not len(r):
+        return 0.0
+    total = 0.0
+    for src, end in ((i_idx, j_idx), (j_idx, i_idx)):
+        for m in range(2, top + 1):
+            dm = qe[end] if m == 2 else s * (a[end] / L[end]) ** m / m
+            for n in range(2, top + 1):
+                if m <= modes and n <= modes:
+                    continue
+                dn = qe[src] if n == 2 else s * (a[src] / L[src]) ** n / n
+                c = math.pi * m * math.comb(n + m - 1, m)
+                total += float(np.sum(c * a[end] ** m * a[src] ** n * dm * dn / r ** (n + m)))
+    X = np.maximum(a[i_idx] ** 2 / (L[i_idx] * r), a[j_idx] ** 2 / (L[j_idx] * r))
+    if np.max(X) >= 0.5:
+        return math.inf
+    sigma = max(s, float(np.max(2 * qe * (L / a) ** 2)))
+    total += float(np.sum(2 * 2 * math.pi * sigma**2 * (2 * X) ** (top + 1) / (1 - 2 * X) ** 2))
+    return total
