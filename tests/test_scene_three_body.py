@@ -101,3 +101,63 @@ def test_random_spread_scenes_within_the_computed_three_body_bound():
                 f = m.forces() / (GAMMA * ELL)
                 assert np.allclose(f, ref.forces, atol=1e-3 * np.abs(ref.forces).max())
     assert seen >= 4  # at 1e-4 and some at 1e-7 no cluster solve is needed
+
+
+def _check_gradients(fun, z, Q):
+    """fun(z, Q) -> (E, grad, W): the gradient and dE/dQ against central differences."""
+    E0, grad, W = fun(z, Q)[:3]
+    step = 1e-6
+    noise = 1e-13 * abs(E0) / step  # the differences' rounding
+    for k in range(len(z)):
+        e = np.zeros(len(z), complex)
+        e[k] = step
+        dx = (fun(z + e, Q)[0] - fun(z - e, Q)[0]) / (2 * step)
+        dy = (fun(z + 1j * e, Q)[0] - fun(z - 1j * e, Q)[0]) / (2 * step)
+        scale = abs(dx) + abs(dy) + 1e-300
+        assert abs(grad[k] - (dx + 1j * dy)) <= 1e-6 * scale + noise
+        dqr = (fun(z, Q + e)[0] - fun(z, Q - e)[0]) / (2 * step)
+        dqi = (fun(z, Q + 1j * e)[0] - fun(z, Q - 1j * e)[0]) / (2 * step)
+        assert abs(2 * W[k] - (dqr - 1j * dqi)) <= 1e-6 * (abs(dqr) + abs(dqi)) + noise
+
+
+def test_post_ring_and_host_mode_gradients():
+    from capsym.scene import host_modes, post_reflection
+
+    rng = np.random.default_rng(5)
+    n = 4
+    phi = rng.uniform(0, 2 * np.pi, n)
+    z = (12 + 6 * rng.uniform(size=n)) * np.exp(1j * phi)
+    a = np.ones(n)
+    Q = 0.02 * (rng.normal(size=n) + 1j * rng.normal(size=n))
+    _check_gradients(lambda z, Q: post_reflection.energy(z, a, Q, 0.3j, 5.0, 60.0), z, Q)
+    i, j = _all(n)
+
+    def direct(z, Q):
+        return host_modes.direct(z, a, host_modes.data(z, a, Q, 0.3j, 1.2), 0.3j, i, j)
+
+    _check_gradients(direct, z, Q)
+
+
+def test_post_reflection_against_the_solver():
+    """One particle by a post in a ring: E_post is the solver's energy less the host terms, to
+    the bound of what it leaves out (the host modes' reflections, bounded in host_modes)."""
+    from capsym.meniscus import Micropost as PostHost
+    from capsym.scene import Micropost
+
+    for L in (15.0, 25.0):
+        scene = Scene(
+            [Particle(Circle((L * ELL, 0.0), ELL), quadrupole(0.02 * ELL, 0.3))],
+            gamma=GAMMA,
+            interface=Micropost(Rm=5 * ELL, psi=0.2, Rring=250 * ELL),
+        )
+        m = compile(scene, tol=1e-5, relative=True)
+        sol = solve(
+            [Particle(Circle((L, 0.0), 1.0), quadrupole(0.02, 0.3))],
+            host=PostHost(5.0, 0.2),
+            container=Circle((0, 0), 250.0),
+            tol=1e-13,
+        )
+        assert abs(m.energy() / (GAMMA * ELL**2) - sol.energy) <= m.error_bound / (GAMMA * ELL**2)
+        assert np.allclose(
+            m.forces() / (GAMMA * ELL), sol.forces, rtol=1e-5, atol=1e-6 * np.abs(sol.forces).max()
+        )

@@ -26,25 +26,28 @@ Ladder per pair, each with its error bound:
   next terms); pairs beyond the neighbour radius are bounded together by a packing sum;
 - the far-field series at the lowest order whose error (``capsym.bipolar.far_field``) fits;
 - the exact pair (``capsym.pair``);
-- a cluster solve (``capsym.meniscus.solve``) where the non-additive (three-body) part's
-  bound does not fit, for particles that are not free circles with quadrupole data, and
-  for unequal radii close together.
+- a cluster solve (``capsym.meniscus.solve``) for particles that are not free circles with
+  quadrupole data, unequal radii close together, and where the three-body rest does not fit.
 
-Three-body bound: particle j's field Q_j a_j^2 / (z - z_j)^2 has, about particle i, the
-quadrupole 3 Q_j a_j^2 a_i^2 / r_ij^4; free particle i reflects it, and the reflection
-meets particle k with the pair law 12 pi |.| |Q_k| a_i^2 a_k^2 / r_ik^4.  Summed over
-ordered (j, k) and doubled for safety:
-T <= 72 pi sum_i a_i^4 (g_i^2 - g_i,cluster^2), g_i = sum_j |Q_j| a_j^2 / r_ij^4.
+Three-body (``capsym.scene.three_body``): for free circles at least 3 radii apart, the
+first non-additive term, j's field reflected by i (every mode) acting on k, is computed for
+the triples of pairs closer than r3 (grown until the others' leading bound fits), and the
+rest (three hops or more) is bounded by the hop gains; elsewhere clusters are formed until
+the old leading bound T <= 72 pi sum_i a_i^4 (g_i^2 - g_i,cluster^2), g_i = sum_j |Q_j| a_j^2
+/ r_ij^4 (4x the leading term, for the rest), fits.
 
 Host terms per particle: planar nothing; ``Curved``: ``capsym.curvature.curvature_energy``
 (pinned closure by default); ``Micropost``: the same with the local dc0 (and H0) of the log
 host, or of the Bessel host where the log's error exceeds its share, plus the log host's
 higher modes n >= 3 about the particle, pi gamma s^2 [-ln(1 - x) - x - x^2/2], x = (a/L)^2,
-s = Rm tan psi (each mode n of amplitude s (a/L)^n / n costs pi gamma n A_n^2 on a free disk,
-as the n = 2 mode gives the pinning term pi gamma dc0^2 a^4 / 8).  The post's reflection
-of each particle's field is bounded: the field's local expansion at the post has
-coefficients g_n = (n + 1) |Q_eff| a^2 / L^(n + 2); a pinned post answers mode n >= 1 at a
-cost pi n Rm^(2n) g_n^2 and the constant at 2 pi g_0^2 / ln(Rring / Rm); times 2 for safety.
+s = Rm tan psi.  Those modes also act on the neighbours and the post
+(``capsym.scene.host_modes``): their direct interactions are computed for the near pairs
+and every other interaction of theirs is bounded.  The post's and the ring's reflections of
+every particle's quadrupole are computed (``capsym.scene.post_reflection``, exact in all
+modes, the rest bounded) when no cluster is needed; otherwise each particle's reflection is
+bounded (coefficients g_n = (n + 1) |Q_eff| a^2 / L^(n + 2), a pinned post answering mode
+n >= 1 at pi n Rm^(2n) g_n^2 and the constant at 2 pi g_0^2 / ln(Rring / Rm), times 2) and
+those that do not fit are solved with the post.
 """
 
 from __future__ import annotations
@@ -665,13 +668,24 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             break
     # the post: its reflection computed where the particles are free circles that need no
     # cluster, else particles whose reflection bound does not fit are solved with it
-    post = None
+    post, graph = None, None
     if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any():
         c = complex(*iface.centre) / ell
         Rm, Rring = iface.Rm / ell, iface.Rring / ell
         tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+        graph = post_reflection.graph(prep.a, i_idx, j_idx, r, np.abs(prep.z - c), Rm, Rring)
         rest_p = post_reflection.rest_bound(
-            prep.a, qe, i_idx, j_idx, r, np.abs(prep.z - c), Rm, Rring, tail_row, min(prep.a.max() / rc, 0.25)
+            prep.a,
+            qe,
+            i_idx,
+            j_idx,
+            r,
+            np.abs(prep.z - c),
+            Rm,
+            Rring,
+            tail_row,
+            min(prep.a.max() / rc, 0.25),
+            graph,
         )
         if rest_p <= share["post"] * 0.9:  # the modes' tail comes on top
             post = {"centre": c, "Rm": Rm, "Rring": Rring, "rest": rest_p}
@@ -700,8 +714,11 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         L_post = np.abs(prep.z - c)
         args = (prep.a, prep.Q - prep.Qhost, qe, i_idx, j_idx, r, prep.z, c, s_post, iface.Rm / ell)
         kw = {"tail_row": tail_row, "t_tail": min(prep.a.max() / rc, 0.25)}
+        if graph is None:
+            graph = post_reflection.graph(prep.a, i_idx, j_idx, r, L_post, iface.Rm / ell, iface.Rring / ell)
+        kw["built"] = graph
         best = (math.inf, None)
-        radii = (0.0,) if math.isfinite(iface.lc) else (0.0, 12.0, 24.0, 48.0, math.inf)
+        radii = (0.0,) if math.isfinite(iface.lc) else (0.0, 12.0, 24.0, 48.0, 96.0)
         for r_hi in radii:
             near = r < r_hi * prep.a.max()
             b = host_modes.bound(*args, iface.Rring / ell, **kw, computed=near)

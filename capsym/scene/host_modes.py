@@ -27,7 +27,7 @@ from capsym.scene import post_reflection as pr
 from capsym.scene import three_body as tb
 
 #: end modes m summed; the rest bounded geometrically
-MODES = 20
+MODES = 6
 _DEBUG = False
 
 
@@ -43,7 +43,9 @@ def _sum_modes(x, y, first):
     return total + tail
 
 
-def bound(a, Q, qe, i_idx, j_idx, r, z, centre, s, Rm, Rring, tail_row=0.0, t_tail=0.25, computed=None):
+def bound(
+    a, Q, qe, i_idx, j_idx, r, z, centre, s, Rm, Rring, tail_row=0.0, t_tail=0.25, computed=None, built=None
+):
     """Bound (gamma L^2) on every interaction that involves a particle's host modes n >= 3.
 
     ``Q``: effective quadrupoles (complex), ``qe`` = |Q|; ``z`` centres, ``centre`` the post's,
@@ -59,8 +61,8 @@ def bound(a, Q, qe, i_idx, j_idx, r, z, centre, s, Rm, Rring, tail_row=0.0, t_ta
     u = a / d  # a / L
     if np.max(u) >= lam:
         return math.inf
-    built = pr.graph(a, i_idx, j_idx, r, d, Rm, Rring)
-    if built is None:
+    built = pr.graph(a, i_idx, j_idx, r, d, Rm, Rring) if built is None else built
+    if built is False:
         return math.inf
     M, F = built
     size = M.shape[0]
@@ -127,7 +129,7 @@ def bound(a, Q, qe, i_idx, j_idx, r, z, centre, s, Rm, Rring, tail_row=0.0, t_ta
 
 
 #: modes of the host's disturbance computed in the direct interactions (the rest bounded)
-DIRECT_MODES = 8
+DIRECT_MODES = 6
 
 
 def data(z, a, Qe, centre, s, modes=DIRECT_MODES):
@@ -183,26 +185,17 @@ def direct(z, a, D, centre, i_idx, j_idx):
     return E, grad, W
 
 
-def direct_tail(a, qe, i_idx, j_idx, r, L, s, modes=DIRECT_MODES, top=14):
-    """Bound on the direct terms with a mode above ``modes``, both orientations: summed to
-    ``top``, and beyond it with |D_n| <= sigma (a / L)^n / n (sigma = max(s, 2 |Q| L^2 / a^2)) and
-    C(n + m - 1, m) <= 2^(n + m): each pair's rest is below 2 pi sigma^2 (2 X)^(top + 1) / (1 - 2 X)^2,
-    X = max a^2 / (L r)."""
+def direct_tail(a, qe, i_idx, j_idx, r, L, s, modes=DIRECT_MODES):
+    """Bound on the direct terms with a mode above ``modes``, both orientations.
+
+    With |D_n| <= sigma (a / L)^n / n (sigma = max(s, 2 |Q| L^2 / a^2)) and
+    C(n + m - 1, m) <= 2^(n + m), a term is below pi sigma^2 (2 X)^(n + m), X = max a^2 / (L r)
+    over the pair, so the terms with n or m above ``modes`` sum to at most
+    2 pi sigma^2 (2 X)^(modes + 3) / (1 - 2 X)^2 per orientation."""
     if not len(r):
         return 0.0
-    total = 0.0
-    for src, end in ((i_idx, j_idx), (j_idx, i_idx)):
-        for m in range(2, top + 1):
-            dm = qe[end] if m == 2 else s * (a[end] / L[end]) ** m / m
-            for n in range(2, top + 1):
-                if m <= modes and n <= modes:
-                    continue
-                dn = qe[src] if n == 2 else s * (a[src] / L[src]) ** n / n
-                c = math.pi * m * math.comb(n + m - 1, m)
-                total += float(np.sum(c * a[end] ** m * a[src] ** n * dm * dn / r ** (n + m)))
     X = np.maximum(a[i_idx] ** 2 / (L[i_idx] * r), a[j_idx] ** 2 / (L[j_idx] * r))
     if np.max(X) >= 0.5:
         return math.inf
     sigma = max(s, float(np.max(2 * qe * (L / a) ** 2)))
-    total += float(np.sum(2 * 2 * math.pi * sigma**2 * (2 * X) ** (top + 1) / (1 - 2 * X) ** 2))
-    return total
+    return float(np.sum(2 * 2 * math.pi * sigma**2 * (2 * X) ** (modes + 3) / (1 - 2 * X) ** 2))

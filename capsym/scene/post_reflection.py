@@ -130,14 +130,14 @@ def _post_to_particle(t, s, lam, mu):
 def graph(a, i_idx, j_idx, r, d=None, Rm=None, Rring=None):
     """The hop gains M and the last hops F (to each particle's mode 2) between the particles
     and, with ``d`` (distances to the post), the post's two nodes N (multipoles) and N + 1
-    (its mean).  Returns (M, F), or None where a series does not converge."""
+    (its mean).  Returns (M, F), or False where a series does not converge."""
     from scipy.sparse import coo_matrix
 
     n = len(a)
     lam, mu = tb.LAMBDA, MU
     ti, tj = a[i_idx] / r, a[j_idx] / r
     if len(r) and np.max(np.maximum(ti, tj)) > 1 / 3:
-        return None
+        return False
     rows = [j_idx, i_idx]
     cols = [i_idx, j_idx]
     gm = [tb._gain(ti, tj), tb._gain(tj, ti)]
@@ -149,7 +149,7 @@ def graph(a, i_idx, j_idx, r, d=None, Rm=None, Rring=None):
         k = np.arange(n)
         tp, sp = a / d, Rm / d
         if np.max(tp) >= lam:  # the mean's gain below takes its sup at mode 2 only for a / L < lam
-            return None
+            return False
         P, P0 = n, n + 1
         # particle -> post multipoles, post multipoles -> particle, and the last hop from the post
         rows += [np.full(n, P), k]
@@ -165,7 +165,7 @@ def graph(a, i_idx, j_idx, r, d=None, Rm=None, Rring=None):
             fm += [np.zeros(n), tp**2 / 2 / Lam]
     g = np.concatenate(gm)
     if np.any(~np.isfinite(g)):
-        return None
+        return False
     ri, ci = np.concatenate(rows), np.concatenate(cols)
     M = coo_matrix((g, (ri, ci)), shape=(size, size)).tocsr()
     F = coo_matrix((np.concatenate(fm), (ri, ci)), shape=(size, size)).tocsr()
@@ -181,15 +181,15 @@ def norms(M, tail_row=0.0, t_tail=0.25):
     return k_inf, k_one, tau
 
 
-def rest_bound(a, qe, i_idx, j_idx, r, d, Rm, Rring, tail_row=0.0, t_tail=0.25):
+def rest_bound(a, qe, i_idx, j_idx, r, d, Rm, Rring, tail_row=0.0, t_tail=0.25, built=None):
     """Bound on the paths with two reflections or more that meet the post.
 
     ``d``: |z_k - c| per particle.  Nodes 0..N-1 the particles, N the post's multipoles,
     N + 1 its mean (when the ring is finite).  Returns inf where a series does not converge.
     """
     n = len(a)
-    built = graph(a, i_idx, j_idx, r, d, Rm, Rring)
-    if built is None:
+    built = graph(a, i_idx, j_idx, r, d, Rm, Rring) if built is None else built
+    if built is False:
         return math.inf
     M, F = built
     q = np.concatenate([qe, [0.0, 0.0]])

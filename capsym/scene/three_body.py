@@ -164,14 +164,13 @@ def _gain(t, s, lam=LAMBDA):
         G = sup_{m >= 2} sum_{n >= 2} C(n + m - 1, m) (t lam)^n (s / lam)^m
           = sup_m (s / lam)^m y [(1 - y)^-(m + 1) - 1],   y = t lam,
 
-    the sup taken over m <= 10 and, beyond, bounded by y / (1 - y) (s / (lam (1 - y)))^11."""
+    the sup taken over m = 2, 3 and, beyond, bounded by y / (1 - y) (s / (lam (1 - y)))^4
+    (each term is below y (1 - y)^-(m + 1) (s / lam)^m)."""
     y = t * lam
     v = s / lam
-    best = np.zeros_like(t)
-    for m in range(2, 11):
-        best = np.maximum(best, v**m * y * ((1 - y) ** (-(m + 1)) - 1))
+    best = np.maximum(v**2 * y * ((1 - y) ** -3 - 1), v**3 * y * ((1 - y) ** -4 - 1))
     w = v / (1 - y)
-    beyond = np.where(w < 1, y / (1 - y) * w**11, np.inf)
+    beyond = np.where(w < 1, y / (1 - y) * w**4, np.inf)
     return np.maximum(best, beyond)
 
 
