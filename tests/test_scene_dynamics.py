@@ -79,3 +79,26 @@ def test_external_force_drags_a_lone_particle():
     scene = Scene([Particle(Circle((0, 0), a), quadrupole(1e-7))], drag=[(zeta, 1.0)])
     path = run(scene, 2.0, n_out=3, external=[[1e-9, 0.0]], progress=False)
     assert path.positions[-1, 0, 0] == pytest.approx(2.0 * 1e-9 / zeta, rel=1e-9)
+
+
+def test_contact_merges_into_a_rigid_body():
+    """on_contact="merge": two disks that touch move on as one body (their separation frozen),
+    turning and translating together while the third comes on."""
+    a = 5e-6
+    ps = [
+        Particle(Circle((x * a, y * a), a), quadrupole(2.5e-7, al))
+        for x, y, al in [(0, 0, 0.0), (2.6, 0, 0.0), (1.3, 6.0, 0.3)]
+    ]
+    scene = Scene(ps, gamma=0.05, viscosity=3e-3)
+    path = run(scene, 2e-3, n_out=3, tol=0.2, relative=True, on_contact="merge", progress=False, rtol=1e-4)
+    assert [w for _, w in path.merges][:1] == ["contact 0 1"]
+    t_merge = path.merges[0][0]
+    after = path.t > t_merge
+    assert after.any()
+    sep = np.hypot(*(path.positions[:, 1] - path.positions[:, 0]).T)
+    assert np.allclose(sep[after], 2 * a + 1e-2 * a, rtol=1e-9)  # the contact gap, frozen
+    # both members turn by the same angle after the merge
+    turn = path.angles[after] - path.angles[-1:]
+    assert np.allclose(turn[:, 0], turn[:, 1])
+    with pytest.raises(SceneError, match="on_contact"):
+        run(scene, 1.0, on_contact="glue", progress=False)

@@ -8,6 +8,13 @@ evaluation so that the ladder follows the particles), integrated by scipy's ``so
 size for positions and rtol for angles).  The run stops at the end time, at contact (a
 gap between two footprints' bounding circles, or between a particle and the post, below
 ``contact_gap``), or at a step or wall-time limit; a progress bar (tqdm) goes to stderr.
+
+With ``on_contact="merge"`` a contact joins the two bodies into one rigid body instead of
+stopping: it translates with the summed force against the summed translational drag, about
+its centre of drag X = sum zeta_t,k x_k / sum zeta_t,k, and turns with the summed torque
+about X, sum (T_k + (x_k - X) x F_k), against sum (zeta_r,k + zeta_t,k |x_k - X|^2) (each
+member's own drag, no hydrodynamic interaction between members); a body that touches the
+post stays there.  The run then stops at the end time, when no body is free, or at a limit.
 """
 
 from __future__ import annotations
@@ -29,8 +36,8 @@ __all__ = ["Trajectory", "run"]
 @dataclass(frozen=True)
 class Trajectory:
     """A run: times (s), positions (m, shape (M, N, 2)), turns from the start (rad, (M, N)),
-    energies (J), why it stopped (``"end"``, ``"contact i j"``, ``"post k"``, ``"steps"``,
-    ``"time"``), the stop time, the number of right-hand-side evaluations, and (with
+    energies (J), why it stopped (``"end"``, ``"contact i j"``, ``"post k"``, ``"held"`` when
+    merging left no body free, ``"steps"``, ``"time"``), the stop time, the number of right-hand-side evaluations, and (with
     ``error=True``) the largest position difference from a run at 100 x looser ``rtol`` (m)."""
 
     t: np.ndarray
@@ -41,6 +48,7 @@ class Trajectory:
     t_stop: float
     evaluations: int
     error: float | None = None
+    merges: tuple = ()  # (time (s), "contact i j" or "post k") for each merge
 
     def to_csv(self, path) -> None:
         """One row per time and particle: t, particle, x, y, angle, energy (SI units)."""
@@ -72,23 +80,112 @@ class Trajectory:
         plt.close(fig)
 
 
-def _gaps(scene: Scene, pos, sizes):
-    """Smallest gap between bounding circles (m) and which contact it is."""
+def _gaps(scene: Scene, pos, sizes, body=None, fixed=None):
+    """Smallest gap between bounding circles of particles in different bodies (m), and which
+    contact it is; ``body`` labels each particle's body, ``fixed`` marks bodies held by the post."""
     best, what = math.inf, ""
-    if len(sizes) > 1:
+    n = len(sizes)
+    body = np.arange(n) if body is None else body
+    if n > 1:
         from scipy.spatial import cKDTree
 
-        d, j = cKDTree(pos).query(pos, k=2)
-        gap = d[:, 1] - sizes - sizes[j[:, 1]]
-        k = int(np.argmin(gap))
-        best, what = float(gap[k]), f"contact {min(k, j[k, 1])} {max(k, j[k, 1])}"
+        k = min(n, 9)
+        d, j = cKDTree(pos).query(pos, k=k)
+        gap = d[:, 1:] - sizes[:, None] - sizes[j[:, 1:]]
+        gap = np.where(body[j[:, 1:]] == body[:, None], np.inf, gap)
+        if not np.isfinite(gap).any() and len(np.unique(body)) > 1:  # all near ones in one body
+            d = np.hypot(*(pos[:, None, :] - pos[None, :, :]).transpose(2, 0, 1))
+            j = np.argsort(d, axis=1)
+            gap = np.take_along_axis(d, j, 1)[:, 1:] - sizes[:, None] - sizes[j[:, 1:]]
+            gap = np.where(body[j[:, 1:]] == body[:, None], np.inf, gap)
+        if np.isfinite(gap).any():
+            a, b = np.unravel_index(int(np.argmin(gap)), gap.shape)
+            other = int(j[a, 1 + b])
+            best, what = float(gap[a, b]), f"contact {min(a, other)} {max(a, other)}"
     iface = scene.interface
     if isinstance(iface, Micropost):
         L = np.hypot(pos[:, 0] - iface.centre[0], pos[:, 1] - iface.centre[1]) - sizes - iface.Rm
+        if fixed is not None:
+            L = np.where(fixed[body], np.inf, L)
         k = int(np.argmin(L))
         if L[k] < best:
             best, what = float(L[k]), f"post {k}"
     return best, what
+
+
+class _Bodies:
+    """Rigid bodies of particles: each free body's state is its centre of drag and a turn."""
+
+    def __init__(self, pos, ang, drags):
+        n = len(pos)
+        self.drags = drags
+        self.label = np.arange(n)
+        self.fixed = np.zeros(n, bool)  # per body label
+        self.base_pos = np.array(pos, float)  # members' offsets from their body's centre at turn 0
+        self.base_ang = np.array(ang, float)
+        self.centre = np.array(pos, float)  # per label (rows of unused labels ignored)
+        self.offset = np.zeros((n, 2))
+        self.turn = np.zeros(n)
+
+    def free(self):
+        return [b for b in np.unique(self.label) if not self.fixed[b]]
+
+    def y(self):
+        fb = self.free()
+        return np.concatenate([self.centre[fb].ravel(), self.turn[fb]])
+
+    def particles(self, y):
+        """Positions (N, 2) and angles (N,) from a state vector."""
+        fb = self.free()
+        m = len(fb)
+        centre, turn = self.centre.copy(), self.turn.copy()
+        centre[fb] = y[: 2 * m].reshape(m, 2)
+        turn[fb] = y[2 * m :]
+        c, s = np.cos(turn[self.label]), np.sin(turn[self.label])
+        o = self.offset
+        rot = np.column_stack([c * o[:, 0] - s * o[:, 1], s * o[:, 0] + c * o[:, 1]])
+        return centre[self.label] + rot, self.base_ang + turn[self.label]
+
+    def rates(self, pos, f, t):
+        """d(state)/dt from per-particle forces (N, 2) and torques (N,)."""
+        fb = self.free()
+        zt, zr = self.drags[:, 0], self.drags[:, 1]
+        out_v, out_w = [], []
+        for b in fb:
+            k = self.label == b
+            X = (zt[k, None] * pos[k]).sum(axis=0) / zt[k].sum()  # the centre of drag
+            rel = pos[k] - X
+            F = f[k].sum(axis=0)
+            T = np.sum(t[k] + rel[:, 0] * f[k, 1] - rel[:, 1] * f[k, 0])
+            out_v.append(F / zt[k].sum())
+            out_w.append(T / np.sum(zr[k] + zt[k] * np.sum(rel**2, axis=1)))
+        return np.concatenate([np.ravel(out_v), out_w]) if fb else np.zeros(0)
+
+    def merge(self, y, what, pos, ang):
+        """Join the bodies of a contact ("contact i j") or hold a body at the post ("post k")."""
+        self.centre_from(y)
+        kind, *who = what.split()
+        if kind == "post":
+            self.fixed[self.label[int(who[0])]] = True
+            return
+        i, j = (int(w) for w in who)
+        bi, bj = self.label[i], self.label[j]
+        new = min(bi, bj)
+        members = (self.label == bi) | (self.label == bj)
+        self.label[members] = new
+        self.fixed[new] = self.fixed[bi] or self.fixed[bj]
+        zt = self.drags[members, 0]
+        X = (zt[:, None] * pos[members]).sum(axis=0) / zt.sum()
+        self.centre[new] = X
+        self.turn[new] = 0.0
+        self.offset[members] = pos[members] - X
+        self.base_ang[members] = ang[members]
+
+    def centre_from(self, y):
+        fb = self.free()
+        m = len(fb)
+        self.centre[fb] = y[: 2 * m].reshape(m, 2)
+        self.turn[fb] = y[2 * m :]
 
 
 def run(
@@ -106,6 +203,7 @@ def run(
     progress: bool | None = None,
     error: bool = False,
     method: str = "RK45",
+    on_contact: str = "stop",
 ) -> Trajectory:
     """Integrate the overdamped motion of every particle from t = 0 to ``t_end`` (s).
 
@@ -131,6 +229,9 @@ def run(
         A tqdm bar on stderr (default: when stderr is a terminal).
     error : bool
         Also run at 100 x looser rtol and report the largest position difference.
+    on_contact : {"stop", "merge"}
+        At contact, stop the run, or join the two into a rigid body (a body touching the post
+        is held there) and go on; ``Trajectory.merges`` lists them.
 
     Returns
     -------
@@ -158,6 +259,8 @@ def run(
         raise SceneError(f"n_out: expected an integer >= 2; got {n_out!r}")
     if not (isinstance(rtol, float) and 1e-13 <= rtol < 1):
         raise SceneError(f"rtol: expected a number in [1e-13, 1); got {rtol!r}")
+    if on_contact not in ("stop", "merge"):
+        raise SceneError(f'on_contact: expected "stop" or "merge"; got {on_contact!r}')
     if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
         raise SceneError(f"max_steps: expected a positive integer; got {max_steps!r}")
     n = len(scene.particles)
@@ -188,45 +291,48 @@ def run(
     class _Overlap(Exception):
         pass
 
-    def state(y):
-        return y[: 2 * n].reshape(n, 2), y[2 * n :]
+    def rate_of(bodies):
+        def rate(t, y):
+            counter["n"] += 1
+            if counter["n"] > max_steps:
+                raise _Limit("steps")
+            if time_limit is not None and time.perf_counter() - wall0 > time_limit:
+                raise _Limit("time")
+            pos, ang = bodies.particles(y)
+            if _gaps(scene, pos, sizes, bodies.label, bodies.fixed)[0] <= 0:
+                raise _Overlap
+            model = compile(scene.moved(pos, ang), tol=tol, relative=relative)
+            f = model.forces()
+            if force_ext is not None:
+                f = f + np.asarray(force_ext(t, pos), dtype=float)
+            return bodies.rates(pos, f, model.torques())
 
-    def rate(t, y):
-        counter["n"] += 1
-        if counter["n"] > max_steps:
-            raise _Limit("steps")
-        if time_limit is not None and time.perf_counter() - wall0 > time_limit:
-            raise _Limit("time")
-        pos, ang = state(y)
-        if _gaps(scene, pos, sizes)[0] <= 0:
-            raise _Overlap
-        model = compile(scene.moved(pos, ang), tol=tol, relative=relative)
-        f = model.forces()
-        if force_ext is not None:
-            f = f + np.asarray(force_ext(t, pos), dtype=float)
-        return np.concatenate([(f / drags[:, :1]).ravel(), model.torques() / drags[:, 1]])
+        def contact(t, y):
+            return _gaps(scene, bodies.particles(y)[0], sizes, bodies.label, bodies.fixed)[0] - gap0
 
-    def contact(t, y):
-        return _gaps(scene, state(y)[0], sizes)[0] - gap0
+        contact.terminal = True
+        contact.direction = -1
+        return rate, contact
 
-    contact.terminal = True
-    contact.direction = -1
-    if contact(0.0, np.concatenate([start.ravel(), np.zeros(n)])) <= 0:
+    if _gaps(scene, start, sizes)[0] - gap0 <= 0:
         raise SceneError(f"contact_gap: the particles start closer than it ({gap0:.3g} m)")
 
     def integrate(rt, bar):
         times = np.linspace(0.0, float(t_end), n_out)
-        y = np.concatenate([start.ravel(), np.zeros(n)])
-        ts, ys, stop, t_stop = [0.0], [y], "end", float(t_end)
-        atol = np.concatenate([np.full(2 * n, rt * ell), np.full(n, rt)])
+        bodies = _Bodies(start, np.zeros(n), drags)
+        rate, contact = rate_of(bodies)
+        y = bodies.y()
+        ts, ps, angs, stop, t_stop, merges = [0.0], [start.copy()], [np.zeros(n)], "end", float(t_end), []
         cap = math.inf
         for t0, t1 in itertools.pairwise(times):
             t = t0
             try:
                 while t < t1 and stop == "end":
+                    m = len(bodies.free())
+                    atol = np.concatenate([np.full(2 * m, rt * ell), np.full(m, rt)])
                     # sub-steps short enough that no trial stage closes more than half the gap
-                    gap = _gaps(scene, state(y)[0], sizes)[0] - gap0
-                    speed = float(np.max(np.abs(rate(t, y)[: 2 * n]))) + 1e-300
+                    gap = contact(t, y)
+                    speed = float(np.max(np.abs(rate(t, y)[: 2 * m]))) + 1e-300
                     dt = min(t1 - t, max(0.25 * gap / speed, 1e-12 * float(t_end)), cap)
                     try:
                         sol = solve_ivp(
@@ -241,11 +347,24 @@ def run(
                     if sol.status == -1:
                         raise SceneError(f"the integration failed at t = {t:.3g} s: {sol.message}")
                     if sol.status == 1:
-                        t_stop = float(sol.t_events[0][0])
-                        ts.append(t_stop)
-                        ys.append(sol.y_events[0][0])
-                        stop = _gaps(scene, state(sol.y_events[0][0])[0], sizes)[1]
-                        break
+                        t_ev, y_ev = float(sol.t_events[0][0]), sol.y_events[0][0]
+                        pos, ang = bodies.particles(y_ev)
+                        what = _gaps(scene, pos, sizes, bodies.label, bodies.fixed)[1]
+                        if on_contact == "stop":
+                            t_stop, stop = t_ev, what
+                            ts.append(t_ev)
+                            ps.append(pos)
+                            angs.append(ang)
+                            break
+                        merges.append((t_ev, what))
+                        bodies.merge(y_ev, what, pos, ang)
+                        t, y = t_ev, bodies.y()
+                        if not bodies.free():
+                            t_stop, stop = t_ev, "held"
+                            ts.append(t_ev)
+                            ps.append(pos)
+                            angs.append(ang)
+                        continue
                     t, y = t + dt, sol.y[:, -1]
             except _Limit as why:
                 stop, t_stop = str(why), t
@@ -253,9 +372,11 @@ def run(
                 break
             if bar is not None:
                 bar.update(1)
+            pos, ang = bodies.particles(y)
             ts.append(t1)
-            ys.append(y)
-        return np.array(ts), np.array(ys), stop, t_stop
+            ps.append(pos)
+            angs.append(ang)
+        return np.array(ts), np.array(ps), np.array(angs), stop, t_stop, tuple(merges)
 
     show = sys.stderr.isatty() if progress is None else progress
     bar = None
@@ -264,12 +385,10 @@ def run(
 
         bar = tqdm(total=n_out - 1, file=sys.stderr, desc="scene run", unit="interval")
     try:
-        ts, ys, stop, t_stop = integrate(rtol, bar)
+        ts, positions, angles, stop, t_stop, merges = integrate(rtol, bar)
     finally:
         if bar is not None:
             bar.close()
-    positions = ys[:, : 2 * n].reshape(len(ts), n, 2)
-    angles = ys[:, 2 * n :]
     energies = np.array(
         [
             compile(scene.moved(p, a), tol=tol, relative=relative).energy()
@@ -278,7 +397,7 @@ def run(
     )
     err = None
     if error:
-        ts2, ys2, _, _ = integrate(min(rtol * 100, 1e-2), None)
+        ts2, p2, _, _, _, _ = integrate(min(rtol * 100, 1e-2), None)
         m = min(len(ts), len(ts2))
-        err = float(np.max(np.abs(ys[:m, : 2 * n] - ys2[:m, : 2 * n])))
-    return Trajectory(ts, positions, angles, energies, stop, t_stop, counter["n"], err)
+        err = float(np.max(np.abs(positions[:m] - p2[:m])))
+    return Trajectory(ts, positions, angles, energies, stop, t_stop, counter["n"], err, merges)
