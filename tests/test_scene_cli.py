@@ -89,3 +89,21 @@ def test_sweep_command_serial(tmp_path, capsys):
     assert rows[0].startswith("gamma,energy_J") and len(rows) == 4
     assert main(["scene", "sweep", str(path), "--set", "nothing=1:2:2", "--serial"]) == 2
     assert "nothing is not in the scene file" in capsys.readouterr().err
+
+
+def test_sweep_plot_and_parquet(tmp_path, capsys):
+    path = next(p for p in EXAMPLES if p.stem == "pair_of_disks")
+    png = tmp_path / "sweep.png"
+    args = ["scene", "sweep", str(path), "--set", "gamma=0.05:0.07:3", "--serial", "--plot", str(png)]
+    assert main(args) == 0 and png.stat().st_size > 1000
+    out = tmp_path / "sweep.parquet"
+    try:
+        import pyarrow.parquet as pq
+    except ImportError:  # without the extra: one clear error, not a traceback
+        assert main([*args, "--out", str(out)]) == 2
+        assert "needs pyarrow" in capsys.readouterr().err
+        return
+    assert main([*args, "--out", str(out)]) == 0
+    table = pq.read_table(out).to_pydict()
+    rows = sweep(path, [parse_set("gamma=0.05:0.07:3")], serial=True)
+    assert table["energy_J"] == [r["energy_J"] for r in rows] and table["gamma"] == [r["gamma"] for r in rows]

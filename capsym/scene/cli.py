@@ -71,12 +71,14 @@ def _run(args):
 
 
 def _sweep(args):
-    from capsym.scene.sweep import parse_set, sweep, to_csv
+    from capsym.scene.sweep import parse_set, plot, sweep, write
 
     sets = [parse_set(s) for s in args.set]
     rows = sweep(args.scene, sets, scheduler=args.scheduler, serial=args.serial)
+    if args.plot:
+        plot(rows, sets, args.plot)
     if args.out:
-        to_csv(rows, args.out)
+        write(rows, args.out)
     else:
         keys = list(rows[0])
         print(",".join(keys))
@@ -132,5 +134,6 @@ def add_commands(sub) -> None:
         "--scheduler", help="address of an existing Dask scheduler (default: an embedded local cluster)"
     )
     p.add_argument("--serial", action="store_true", help="in this process, without Dask")
-    p.add_argument("--out", help="results CSV (default: print)")
+    p.add_argument("--out", help="results table: CSV, or Parquet for a .parquet name (default: print)")
+    p.add_argument("--plot", help="image of the energy against the first swept key")
     p.set_defaults(run=_guarded(_sweep))

@@ -140,6 +140,57 @@ def to_csv(rows, path) -> None:
             )
 
 
+def to_parquet(rows, path) -> None:
+    """The rows as a Parquet table (needs pyarrow: ``pip install capsym[parquet]``)."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError as err:
+        raise SceneError(
+            "--out: a .parquet file needs pyarrow (pip install 'capsym[parquet]'); use .csv"
+        ) from err
+    keys = list(rows[0])
+    pq.write_table(pa.table({k: [row[k] for row in rows] for k in keys}), path)
+
+
+def write(rows, path) -> None:
+    """CSV, or Parquet when ``path`` ends in .parquet."""
+    if str(path).endswith(".parquet"):
+        to_parquet(rows, path)
+    else:
+        to_csv(rows, path)
+
+
+def plot(rows, sets, path) -> None:
+    """The energy (kT) with its error bound against the first swept key (one line for each
+    value of the others) to an image file."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    key = sets[0][0]
+    others = [k for k, *_ in sets[1:]]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    groups = {}
+    for row in rows:
+        groups.setdefault(tuple(row[k] for k in others), []).append(row)
+    for label, group in groups.items():
+        x = [r[key] for r in group]
+        kT = group[0]["energy_kT"] / group[0]["energy_J"] if group[0]["energy_J"] else 1.0
+        y = [r["energy_kT"] for r in group]
+        err = [r["error_bound_J"] * kT for r in group]
+        name = ", ".join(f"{k} = {v:.3g}" for k, v in zip(others, label, strict=True)) or None
+        ax.errorbar(x, y, yerr=err, marker="o", label=name)
+    ax.set_xlabel(key)
+    ax.set_ylabel("interaction energy (kT)")
+    if others:
+        ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def local_cluster():
     """The embedded cluster: two single-threaded workers in this process, on the loopback interface only."""
     from dask.distributed import LocalCluster
