@@ -729,7 +729,7 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             if b <= share["host"] * 0.5:
                 break
         b, near = best
-        host_info["host modes n >= 3 in interactions"] = (
+        host_info["host modes n >= 3"] = (
             "not bounded (particles closer than 3 radii, or a / L above 1/2)"
             if not math.isfinite(b)
             else f"direct terms computed for {int(near.sum())} pairs, the rest bounded"
