@@ -37,6 +37,7 @@ MODULES = (
     "asymptotics",
     "electrostatics",
     "micropost",
+    "log_host",
     "greens",
     "repulsion",
     "claims",
