@@ -28,7 +28,6 @@ from capsym.scene import three_body as tb
 
 #: end modes m summed; the rest bounded geometrically
 MODES = 6
-_DEBUG = False
 
 
 def _sum_modes(x, y, first):
@@ -122,9 +121,6 @@ def bound(
     e_tau = tau * (2 * math.pi * float(qe.max()) + math.pi * s * float(np.max(u)) ** 3)
     xk, x0 = k_inf + tau, k_inf
     missing = max(0.0, n * float(x_all.max()) * ((e_inf + e_tau) / (1 - xk) - e_inf / (1 - x0)))
-    if _DEBUG:
-        p0 = float(ones @ (E_all @ x_all) - ones @ (Eq @ q))
-        print("host modes: p0", p0, "p1", low - p0, "rest", rest, "missing", missing)
     return max(low, 0.0) + rest + missing
 
 

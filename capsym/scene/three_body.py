@@ -45,7 +45,6 @@ import numpy as np
 MODES = 12
 #: the weight of successive modes in the norm of the reflections' bound
 LAMBDA = 0.5
-_DEBUG = False
 
 
 def triples(n, i_idx, j_idx):
@@ -220,6 +219,4 @@ def rest_bound(a, qe, i_idx, j_idx, r, tail_row=0.0, t_tail=0.25):
     x, x0 = k_inf + tau, k_inf
     missing = n * float(qe.max()) ** 2 * ((f_inf + tau) * x**2 / (1 - x) - f_inf * x0**2 / (1 - x0))
     missing = max(missing, 0.0)
-    if _DEBUG:
-        print("first", first, "rest", rest, "missing", missing, "k", k_inf, k_one, tau)
     return 2 * math.pi * (first + rest + missing)
