@@ -119,6 +119,6 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
         "compiled err vs solve",
         "naive err vs solve",
         "bound (rel.)",
-        "|compiled - naive| (rel.)",
+        "compiled - naive (abs., rel.)",
     ]
     return _table(head, rows)

@@ -26,25 +26,28 @@ Ladder per pair, each with its error bound:
   next terms); pairs beyond the neighbour radius are bounded together by a packing sum;
 - the far-field series at the lowest order whose error (``capsym.bipolar.far_field``) fits;
 - the exact pair (``capsym.pair``);
-- a cluster solve (``capsym.meniscus.solve``) where the non-additive (three-body) part's
-  bound does not fit, for particles that are not free circles with quadrupole data, and
-  for unequal radii close together.
+- a cluster solve (``capsym.meniscus.solve``) for particles that are not free circles with
+  quadrupole data, unequal radii close together, and where the three-body rest does not fit.
 
-Three-body bound: particle j's field Q_j a_j^2 / (z - z_j)^2 has, about particle i, the
-quadrupole 3 Q_j a_j^2 a_i^2 / r_ij^4; free particle i reflects it, and the reflection
-meets particle k with the pair law 12 pi |.| |Q_k| a_i^2 a_k^2 / r_ik^4.  Summed over
-ordered (j, k) and doubled for safety:
-T <= 72 pi sum_i a_i^4 (g_i^2 - g_i,cluster^2), g_i = sum_j |Q_j| a_j^2 / r_ij^4.
+Three-body (``capsym.scene.three_body``): for free circles at least 3 radii apart, the
+first non-additive term, j's field reflected by i (every mode) acting on k, is computed for
+the triples of pairs closer than r3 (grown until the others' leading bound fits), and the
+rest (three hops or more) is bounded by the hop gains; elsewhere clusters are formed until
+the old leading bound T <= 72 pi sum_i a_i^4 (g_i^2 - g_i,cluster^2), g_i = sum_j |Q_j| a_j^2
+/ r_ij^4 (4x the leading term, for the rest), fits.
 
 Host terms per particle: planar nothing; ``Curved``: ``capsym.curvature.curvature_energy``
 (pinned closure by default); ``Micropost``: the same with the local dc0 (and H0) of the log
 host, or of the Bessel host where the log's error exceeds its share, plus the log host's
 higher modes n >= 3 about the particle, pi gamma s^2 [-ln(1 - x) - x - x^2/2], x = (a/L)^2,
-s = Rm tan psi (each mode n of amplitude s (a/L)^n / n costs pi gamma n A_n^2 on a free disk,
-as the n = 2 mode gives the pinning term pi gamma dc0^2 a^4 / 8).  The post's reflection
-of each particle's field is bounded: the field's local expansion at the post has
-coefficients g_n = (n + 1) |Q_eff| a^2 / L^(n + 2); a pinned post answers mode n >= 1 at a
-cost pi n Rm^(2n) g_n^2 and the constant at 2 pi g_0^2 / ln(Rring / Rm); times 2 for safety.
+s = Rm tan psi.  Those modes also act on the neighbours and the post
+(``capsym.scene.host_modes``): their direct interactions are computed for the near pairs
+and every other interaction of theirs is bounded.  The post's and the ring's reflections of
+every particle's quadrupole are computed (``capsym.scene.post_reflection``, exact in all
+modes, the rest bounded) when no cluster is needed; otherwise each particle's reflection is
+bounded (coefficients g_n = (n + 1) |Q_eff| a^2 / L^(n + 2), a pinned post answering mode
+n >= 1 at pi n Rm^(2n) g_n^2 and the constant at 2 pi g_0^2 / ln(Rring / Rm), times 2) and
+those that do not fit are solved with the post.
 """
 
 from __future__ import annotations
@@ -60,6 +63,7 @@ from capsym import pair as pairs
 from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.meniscus.heights import Constant, Undulation, _Sum
+from capsym.scene import host_modes, post_reflection, three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
 __all__ = ["Model", "compile"]
@@ -69,10 +73,13 @@ _ORDERS = (4, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26)
 #: is computed for a / r <= 1/4
 _NEGLECT_MIN = 4.0
 _THREE_BODY = 72 * math.pi
-_SHARES = {"host": 0.2, "post": 0.2, "neglected": 0.2, "pairs": 0.2, "three-body": 0.2, "clusters": 0.1}
+#: the tolerance's split; the three-body rest and the post's reflections are the hardest to meet
+_SHARES = {"host": 0.1, "post": 0.25, "neglected": 0.15, "pairs": 0.1, "three-body": 0.3, "clusters": 0.1}
 #: candidate cluster thresholds, in sizes (centre distance)
 _CLUSTER_RADII = (2.2, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 11.0, 16.0)
 _MAX_CLUSTER = 40
+#: the most triples whose three-body term is computed (memory: about 200 bytes each)
+_MAX_TRIPLES = 2_000_000
 #: scenes up to this many particles enumerate every pair
 _ALL_PAIRS = 64
 
@@ -623,7 +630,30 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     must = ~neglected & ~law
     g_tail = 0.0 if rc >= span else float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
     groups, chosen = [], None
-    for radius in (None, *_CLUSTER_RADII, math.inf):
+    # free circles of one kind far enough apart: the three-body term computed, the rest bounded
+    three = None
+    if prep.ok.all() and not must.any() and n > 2:
+        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+        rest = three_body.rest_bound(
+            prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=min(prep.a.max() / rc, 0.25)
+        )
+        # the triples computed: both pairs closer than r3, grown until the others' bound fits
+        r3 = 8 * prep.a.max()
+        while True:
+            near = r < r3
+            deg = np.bincount(np.concatenate([i_idx[near], j_idx[near]]), minlength=n)
+            if np.sum(deg * (deg - 1) // 2) > _MAX_TRIPLES:
+                break
+            uncomputed = three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail)
+            if rest + uncomputed <= share["three-body"] * 0.9:  # the modes' tail comes on top
+                tri = three_body.triples(n, i_idx[near], j_idx[near])
+                three = {"triples": tri, "rest": rest, "uncomputed": uncomputed, "radius": r3}
+                chosen = "none: the three-body term is computed"
+                break
+            if r3 >= rc:
+                break
+            r3 *= 1.5
+    for radius in () if three is not None else (None, *_CLUSTER_RADII, math.inf):
         if radius is None:
             edges = must
         elif math.isfinite(radius):
@@ -636,8 +666,30 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         groups, chosen = trial, radius
         if _three_body(prep, qe, i_idx, j_idx, r, _labels(n, groups), g_tail) <= share["three-body"]:
             break
-    # the post: particles whose reflection bound does not fit are solved with it
-    if isinstance(iface, Micropost):
+    # the post: its reflection computed where the particles are free circles that need no
+    # cluster, else particles whose reflection bound does not fit are solved with it
+    post, graph = None, None
+    if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any():
+        c = complex(*iface.centre) / ell
+        Rm, Rring = iface.Rm / ell, iface.Rring / ell
+        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+        graph = post_reflection.graph(prep.a, i_idx, j_idx, r, np.abs(prep.z - c), Rm, Rring)
+        rest_p = post_reflection.rest_bound(
+            prep.a,
+            qe,
+            i_idx,
+            j_idx,
+            r,
+            np.abs(prep.z - c),
+            Rm,
+            Rring,
+            tail_row,
+            min(prep.a.max() / rc, 0.25),
+            graph,
+        )
+        if rest_p <= share["post"] * 0.9:  # the modes' tail comes on top
+            post = {"centre": c, "Rm": Rm, "Rring": Rring, "rest": rest_p}
+    if isinstance(iface, Micropost) and post is None:
         member = np.zeros(n, bool)
         for g in groups:
             member[g] = True
@@ -652,8 +704,50 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             groups = _merge(groups, post_members)
         spent["post"] = max(acc, 0.0) ** 2  # (sum_k sqrt(B_k))^2: each reflection and its cross terms
     cluster_of = _labels(n, groups)
+    hi = None
+    if isinstance(iface, Micropost) and prep.ok.all():
+        # the host's modes n >= 3 about each particle: their direct interactions computed for
+        # the pairs closer than r_hi (on the log host), the rest of their interactions bounded
+        c = complex(*iface.centre) / ell
+        s_post = iface.Rm * math.tan(iface.psi) / ell
+        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+        L_post = np.abs(prep.z - c)
+        args = (prep.a, prep.Q - prep.Qhost, qe, i_idx, j_idx, r, prep.z, c, s_post, iface.Rm / ell)
+        kw = {"tail_row": tail_row, "t_tail": min(prep.a.max() / rc, 0.25)}
+        if graph is None:
+            graph = post_reflection.graph(prep.a, i_idx, j_idx, r, L_post, iface.Rm / ell, iface.Rring / ell)
+        kw["built"] = graph
+        best = (math.inf, None)
+        radii = (0.0,) if math.isfinite(iface.lc) else (0.0, 12.0, 24.0, 48.0, 96.0)
+        for r_hi in radii:
+            near = r < r_hi * prep.a.max()
+            b = host_modes.bound(*args, iface.Rring / ell, **kw, computed=near)
+            if near.any() and math.isfinite(b):
+                b += host_modes.direct_tail(prep.a, qe, i_idx[near], j_idx[near], r[near], L_post, s_post)
+            if b < best[0]:
+                best = (b, near)
+            if b <= share["host"] * 0.5:
+                break
+        b, near = best
+        host_info["host modes n >= 3"] = (
+            "not bounded (particles closer than 3 radii, or a / L above 1/2)"
+            if not math.isfinite(b)
+            else f"direct terms computed for {int(near.sum())} pairs, the rest bounded"
+            + (" (the log host's modes: lc is finite)" if math.isfinite(iface.lc) else "")
+        )
+        if math.isfinite(b):
+            spent["host"] += b
+            if near.any():
+                hi = (c, s_post, near)
     in_cluster = cluster_of[i_idx] == cluster_of[j_idx]
-    spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail)
+    if three is None:
+        spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail)
+    else:
+        ci, cj, ck = three["triples"]
+        inside = (cluster_of[ci] == cluster_of[cj]) & (cluster_of[ci] == cluster_of[ck])
+        ci, cj, ck = ci[~inside], cj[~inside], ck[~inside]
+        E3, grad3, W3, mode_tail = three_body.energy(prep.z, prep.a, prep.Q - prep.Qhost, ci, cj, ck)
+        spent["three-body"] = three["rest"] + three["uncomputed"] + mode_tail
     t1 = time.perf_counter()
 
     # pairs kept: series at the lowest order within each pair's share, else exact
@@ -697,6 +791,28 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             np.add.at(T, k, -2 * np.real(W * (-2j) * prep.Q[k]))
         counts[m] = len(idx)
     spent["pairs"] = pair_err
+    if hi is not None:
+        c, s_post, near = hi
+        Qe = prep.Q - prep.Qhost
+        D = host_modes.data(prep.z, prep.a, Qe, c, s_post)
+        Eh, gradh, Wh = host_modes.direct(prep.z, prep.a, D, c, i_idx[near], j_idx[near])
+        E += Eh
+        F -= gradh + 2 * np.real(Wh * -prep.dQhost[:, 0]) + 2j * np.real(Wh * -prep.dQhost[:, 1])
+        T -= 2 * np.real(Wh * (-2j) * prep.Q)
+        counts["host modes (pairs)"] = int(near.sum())
+    if post is not None:
+        Ep, gradp, Wp, tail_p = post_reflection.energy(
+            prep.z, prep.a, prep.Q - prep.Qhost, post["centre"], post["Rm"], post["Rring"]
+        )
+        spent["post"] = post["rest"] + tail_p
+        E += Ep
+        F -= gradp + 2 * np.real(Wp * -prep.dQhost[:, 0]) + 2j * np.real(Wp * -prep.dQhost[:, 1])
+        T -= 2 * np.real(Wp * (-2j) * prep.Q)
+    if three is not None:
+        E += E3
+        F -= grad3 + 2 * np.real(W3 * -prep.dQhost[:, 0]) + 2j * np.real(W3 * -prep.dQhost[:, 1])
+        T -= 2 * np.real(W3 * (-2j) * prep.Q)
+        counts["three-body triples"] = len(ci)
 
     # cluster solves: replace their members' host terms and intra-cluster pairs
     clusters = []

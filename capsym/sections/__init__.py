@@ -78,6 +78,7 @@ MODULES = (
     "asymptotics",
     "electrostatics",
     "micropost",
+    "log_host",
     "greens",
     "repulsion",
     "claims",
