@@ -66,7 +66,7 @@ from capsym.meniscus.heights import Constant, Undulation, _Sum
 from capsym.scene import host_modes, post_reflection, three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
-__all__ = ["Model", "compile"]
+__all__ = ["Model", "StalePlan", "compile"]
 
 _ORDERS = (4, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26)
 #: pairs closer than this (in particle sizes) are never neglected: the series' safety factor
@@ -126,6 +126,7 @@ class Model:
     host: dict
     clusters: list
     timings: dict = field(default_factory=dict)
+    plan: dict | None = None  # the choices made, for ``compile(..., plan=...)`` along a trajectory
 
     def energy(self) -> float:
         """Interaction energy (J): total less the isolated particles and the undisturbed host."""
@@ -498,7 +499,11 @@ def _scaled(p: Particle, ell: float) -> Particle:
 # ---------------------------------------------------------------- compile
 
 
-def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
+class StalePlan(Exception):
+    """A plan's choices no longer meet the tolerance at the scene given: compile afresh."""
+
+
+def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scale=None) -> Model:
     """Compile a scene into the cheapest model whose error bound meets ``tol``.
 
     Parameters
@@ -508,6 +513,17 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         Energy tolerance: absolute in J, or relative to the energy with ``relative=True``
         (defaults: the scene's own ``tol`` and ``relative``).
     relative : bool, optional
+    plan : dict, optional
+        ``model.plan`` of an earlier compile of the same particles (moved by at most its
+        ``skin``): every choice (pairs enumerated, neglected, clustered, series orders,
+        triples, the post's and the host modes' treatment) is kept and only the numbers and
+        every bound are re-evaluated here, at this scene's positions, so the bound is as
+        honest as a fresh compile's; raises ``StalePlan`` when a particle moved beyond the
+        skin or the bound no longer meets ``tol``.
+    skin : float
+        Distance (m) the particles may move before this model's plan is stale: pairs up to
+        the neighbour radius plus twice the skin are enumerated, so that the packing bound
+        on the pairs left out stays valid.
 
     Returns
     -------
@@ -536,6 +552,8 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         raise SceneError(f"tol: expected a number > 0; got {tol!r}")
     if relative and not tol < 1:
         raise SceneError(f"tol: a relative tolerance must be < 1; got {tol}")
+    if isinstance(skin, bool) or not isinstance(skin, int | float) or not (math.isfinite(skin) and skin >= 0):
+        raise SceneError(f"skin: expected a distance >= 0 (m); got {skin!r}")
     t0 = time.perf_counter()
     sizes = np.array([p.shape.size for p in scene.particles])
     ell = float(sizes.min())
@@ -544,13 +562,19 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     prep = _prepare(scene, ell, lc_log=not (isinstance(iface, Micropost) and math.isfinite(iface.lc)))
     n = len(prep.z)
     qe = np.where(prep.ok, np.abs(prep.Q - prep.Qhost), prep.amp)
+    if plan is not None:
+        moved = np.abs(prep.z - plan["z"]).max() if n else 0.0
+        if len(plan["z"]) != n or moved > plan["skin"] / ell * (1 + 1e-12):
+            raise StalePlan("a particle moved beyond the plan's skin")
 
     # the scale of the energy, for a relative tolerance: host terms and the nearest pairs' leading terms
     E_host, F_host, T_host, _, _ = _host_terms(prep, scene, ell, math.inf)
     from scipy.spatial import cKDTree
 
     tree = cKDTree(np.column_stack([prep.z.real, prep.z.imag]))
-    if relative and _scale is not None:
+    if plan is not None:
+        tol_abs = plan["tol_abs"]
+    elif relative and _scale is not None:
         tol_abs = tol * _scale
     elif relative:
         span0 = float(np.ptp(prep.z.real) + np.ptp(prep.z.imag)) + 2 * prep.a.max()
@@ -588,7 +612,10 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     share = {k: tol_abs * _SHARES[k] / total for k in parts}
     spent = dict.fromkeys(parts, 0.0)
 
-    E_host, F_host, T_host, host_err, host_info = _host_terms(prep, scene, ell, share.get("host", math.inf))
+    host_share = share.get("host", math.inf)
+    if plan is not None:  # keep the plan's host: the log one (its error counted) or the Bessel one
+        host_share = -1.0 if plan["host"] == "Bessel" else math.inf
+    E_host, F_host, T_host, host_err, host_info = _host_terms(prep, scene, ell, host_share)
     if "host" in spent:
         spent["host"] = host_err
     post_b = _post_bounds(prep, iface, ell) if isinstance(iface, Micropost) else np.zeros(n)
@@ -605,12 +632,22 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         g_max = float(qe.max() * prep.a.max() ** 2 * _packing(prep, 2 * prep.a.max() + prep.inner.min(), 4))
         return _THREE_BODY * prep.a.max() ** 4 * n * t * (2 * g_max + t)
 
-    while rc < span and (
-        _tail(prep, rc) > share["neglected"] / 2 or three_tail(rc) > share["three-body"] / 4
-    ):
-        rc *= 1.5
+    if plan is not None:
+        rc, span = plan["rc"], plan["span"]
+    else:
+        while rc < span and (
+            _tail(prep, rc) > share["neglected"] / 2 or three_tail(rc) > share["three-body"] / 4
+        ):
+            rc *= 1.5
     tail = 0.0 if rc >= span else _tail(prep, rc)
-    ij = tree.query_pairs(rc, output_type="ndarray") if n > 1 else np.zeros((0, 2), int)
+    if plan is not None:
+        ij = plan["ij"]
+    elif n <= 1:
+        ij = np.zeros((0, 2), int)
+    elif rc >= span:  # every pair, so that none is left out wherever they move
+        ij = np.array(np.triu_indices(n, 1)).T
+    else:  # a Verlet list: pairs beyond rc + 2 skin now stay beyond rc while each moves by the skin
+        ij = tree.query_pairs(rc + 2 * skin / ell, output_type="ndarray")
     i_idx, j_idx = (ij[:, 0], ij[:, 1]) if len(ij) else (np.zeros(0, int), np.zeros(0, int))
     d = prep.z[j_idx] - prep.z[i_idx]
     r, theta = np.abs(d), np.angle(d)
@@ -618,12 +655,17 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     law = prep.ok[i_idx] & prep.ok[j_idx] & np.isclose(prep.a[i_idx], prep.a[j_idx], rtol=1e-12)
     bound = _neglect_bound(r, a_pair, qe[i_idx], qe[j_idx])
     far = r >= _NEGLECT_MIN * a_pair
-    # neglect the smallest bounds first until half the neglect share is used
-    order = np.argsort(np.where(far, bound, np.inf))
-    cum = np.cumsum(bound[order])
-    take = order[: np.searchsorted(cum, share["neglected"] / 2 - tail, side="right")]
-    neglected = np.zeros(len(r), bool)
-    neglected[take[far[take]]] = True
+    if plan is not None:
+        neglected = plan["neglected"]
+        if np.any(neglected & ~far):
+            raise StalePlan("a neglected pair came closer than its bound holds")
+    else:
+        # neglect the smallest bounds first until half the neglect share is used
+        order = np.argsort(np.where(far, bound, np.inf))
+        cum = np.cumsum(bound[order])
+        take = order[: np.searchsorted(cum, share["neglected"] / 2 - tail, side="right")]
+        neglected = np.zeros(len(r), bool)
+        neglected[take[far[take]]] = True
     spent["neglected"] = float(tail + bound[neglected].sum())
 
     # clusters: pairs the pair law cannot take, then by distance until the three-body bound fits
@@ -632,7 +674,22 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     groups, chosen = [], None
     # free circles of one kind far enough apart: the three-body term computed, the rest bounded
     three = None
-    if prep.ok.all() and not must.any() and n > 2:
+    if plan is not None:
+        if must.any() and plan["three"] is not None:
+            raise StalePlan("a pair outside the pair law")
+        groups, chosen = plan["groups"], plan["chosen"]
+        if plan["three"] is not None:
+            tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+            rest = three_body.rest_bound(
+                prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=min(prep.a.max() / rc, 0.25)
+            )
+            near = plan["three"]["near"]  # the pairs whose triples are computed
+            three = {
+                **plan["three"],
+                "rest": rest,
+                "uncomputed": three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail),
+            }
+    elif prep.ok.all() and not must.any() and n > 2:
         tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
         rest = three_body.rest_bound(
             prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=min(prep.a.max() / rc, 0.25)
@@ -647,13 +704,13 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             uncomputed = three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail)
             if rest + uncomputed <= share["three-body"] * 0.9:  # the modes' tail comes on top
                 tri = three_body.triples(n, i_idx[near], j_idx[near])
-                three = {"triples": tri, "rest": rest, "uncomputed": uncomputed, "radius": r3}
+                three = {"triples": tri, "rest": rest, "uncomputed": uncomputed, "radius": r3, "near": near}
                 chosen = "none: the three-body term is computed"
                 break
             if r3 >= rc:
                 break
             r3 *= 1.5
-    for radius in () if three is not None else (None, *_CLUSTER_RADII, math.inf):
+    for radius in () if (three is not None or plan is not None) else (None, *_CLUSTER_RADII, math.inf):
         if radius is None:
             edges = must
         elif math.isfinite(radius):
@@ -669,7 +726,8 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     # the post: its reflection computed where the particles are free circles that need no
     # cluster, else particles whose reflection bound does not fit are solved with it
     post, graph = None, None
-    if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any():
+    post_planned = plan is None or plan["post"]
+    if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any() and post_planned:
         c = complex(*iface.centre) / ell
         Rm, Rring = iface.Rm / ell, iface.Rring / ell
         tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
@@ -687,7 +745,7 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             min(prep.a.max() / rc, 0.25),
             graph,
         )
-        if rest_p <= share["post"] * 0.9:  # the modes' tail comes on top
+        if rest_p <= share["post"] * 0.9 or plan is not None:  # the modes' tail comes on top
             post = {"centre": c, "Rm": Rm, "Rring": Rring, "rest": rest_p}
     if isinstance(iface, Micropost) and post is None:
         member = np.zeros(n, bool)
@@ -695,7 +753,7 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             member[g] = True
         root = np.sqrt(np.where(member, 0.0, post_b))
         acc, post_members = float(root.sum()), []
-        for k in np.argsort(-root):
+        for k in () if plan is not None else np.argsort(-root):
             if acc**2 <= share["post"] or len(post_members) >= _MAX_CLUSTER or root[k] == 0:
                 break
             post_members.append(int(k))
@@ -704,7 +762,7 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
             groups = _merge(groups, post_members)
         spent["post"] = max(acc, 0.0) ** 2  # (sum_k sqrt(B_k))^2: each reflection and its cross terms
     cluster_of = _labels(n, groups)
-    hi = None
+    hi, hi_radius = None, 0.0
     if isinstance(iface, Micropost) and prep.ok.all():
         # the host's modes n >= 3 about each particle: their direct interactions computed for
         # the pairs closer than r_hi (on the log host), the rest of their interactions bounded
@@ -719,13 +777,15 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         kw["built"] = graph
         best = (math.inf, None)
         radii = (0.0,) if math.isfinite(iface.lc) else (0.0, 12.0, 24.0, 48.0, 96.0)
+        if plan is not None:
+            radii = (plan["host modes radius"],)
         for r_hi in radii:
             near = r < r_hi * prep.a.max()
             b = host_modes.bound(*args, iface.Rring / ell, **kw, computed=near)
             if near.any() and math.isfinite(b):
                 b += host_modes.direct_tail(prep.a, qe, i_idx[near], j_idx[near], r[near], L_post, s_post)
-            if b < best[0]:
-                best = (b, near)
+            if b < best[0] or plan is not None:
+                best, hi_radius = (b, near), r_hi
             if b <= share["host"] * 0.5:
                 break
         b, near = best
@@ -760,7 +820,7 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     pair_err = 0.0
     remaining = kept.copy()
     counts = {}
-    for ordr in _ORDERS:
+    for ordr in () if plan is not None else _ORDERS:
         idx = np.flatnonzero(remaining)
         if not len(idx):
             break
@@ -770,6 +830,10 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         method[fit] = f"series {ordr}"
         remaining[fit] = False
     method[remaining] = "exact"
+    if plan is not None:
+        if np.any((plan["method"] == "cluster") != in_cluster):
+            raise StalePlan("the clusters changed")
+        method = plan["method"]
     for m in sorted(set(method[kept])):
         idx = np.flatnonzero(kept & (method == m))
         kind, ordr = ("series", int(m.split()[1])) if m.startswith("series") else ("exact", 0)
@@ -834,15 +898,18 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
     spent["clusters"] = float(sum(c["error"] for c in clusters))
     bound = float(sum(spent.values()))
     t2 = time.perf_counter()
+    if plan is not None and bound > (tol * abs(E) if relative else tol_abs) * (1 + 1e-9):
+        raise StalePlan("the plan's choices no longer meet the tolerance here")
     if (
-        relative
+        plan is None
+        and relative
         and bound > tol * abs(E) * (1 + 1e-9)
         and (_scale is None or _scale > abs(E) * 1.0001)
         and E != 0
     ):
         # the first estimate of the energy's scale was too large: plan again with the energy found
-        return compile(scene, tol=tol, relative=True, _scale=abs(E) * 0.999)
-    if bound > tol_abs * (1 + 1e-9):
+        return compile(scene, tol=tol, relative=True, skin=skin, _scale=abs(E) * 0.999)
+    if plan is None and bound > tol_abs * (1 + 1e-9):
         raise SceneError(
             f"tol: {tol:g}{' (relative)' if relative else ' J'} is not reachable: the error bound achieved is "
             f"{bound * unit:.3g} J ({', '.join(f'{k} {v * unit:.2g}' for k, v in spent.items())}); "
@@ -871,6 +938,24 @@ def compile(scene: Scene, *, tol=None, relative=None, _scale=None) -> Model:
         host=host_info,
         clusters=clusters,
         timings={"plan (s)": t1 - t0, "evaluate (s)": t2 - t1},
+        plan={
+            "z": prep.z.copy() if plan is None else plan["z"],
+            "skin": float(skin) if plan is None else plan["skin"],
+            "tol_abs": tol_abs,
+            "host": host_info.get("host", "log"),
+            "rc": rc,
+            "span": span,
+            "ij": ij,
+            "neglected": neglected,
+            "three": None
+            if three is None
+            else {"triples": three["triples"], "radius": three["radius"], "near": three["near"]},
+            "groups": groups,
+            "chosen": chosen,
+            "post": post is not None,
+            "host modes radius": hi_radius,
+            "method": method,
+        },
     )
 
 

@@ -2,8 +2,12 @@
 
     zeta_t dx_k/dt = F_k + F_ext,k,        zeta_r dphi_k/dt = T_k,
 
-F_k and T_k from the compiled model (``capsym.scene.compile``, recompiled at every
-evaluation so that the ladder follows the particles), integrated by scipy's ``solve_ivp``
+F_k and T_k from the compiled model (``capsym.scene.compile``).  Its plan is reused along
+the trajectory as a Verlet list: compiled once with a skin (pairs enumerated to the
+neighbour radius plus twice the skin), every later evaluation keeps the plan's choices and
+re-evaluates the numbers and every bound at the particles' positions; it is compiled afresh
+when a particle has moved beyond the skin, a neglected pair comes within 4 sizes, or the
+re-evaluated bound no longer meets the tolerance.  Integrated by scipy's ``solve_ivp``
 (its embedded error control, ``rtol`` on every coordinate, ``atol`` rtol times the smallest
 size for positions and rtol for angles).  The run stops at the end time, at contact (a
 gap between two footprints' bounding circles, or between a particle and the post, below
@@ -27,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from capsym.scene.compile import compile
+from capsym.scene.compile import StalePlan, compile
 from capsym.scene.model import Micropost, Scene, SceneError
 
 __all__ = ["Trajectory", "run"]
@@ -49,6 +53,7 @@ class Trajectory:
     evaluations: int
     error: float | None = None
     merges: tuple = ()  # (time (s), "contact i j" or "post k") for each merge
+    compiles: int = 0  # fresh compiles (the plan made again); the other evaluations reuse it
 
     def to_csv(self, path) -> None:
         """One row per time and particle: t, particle, x, y, angle, energy (SI units)."""
@@ -204,6 +209,7 @@ def run(
     error: bool = False,
     method: str = "RK45",
     on_contact: str = "stop",
+    skin: float | None = None,
 ) -> Trajectory:
     """Integrate the overdamped motion of every particle from t = 0 to ``t_end`` (s).
 
@@ -232,6 +238,9 @@ def run(
     on_contact : {"stop", "merge"}
         At contact, stop the run, or join the two into a rigid body (a body touching the post
         is held there) and go on; ``Trajectory.merges`` lists them.
+    skin : float, optional
+        How far (m) a particle may move before the model's plan is made again (default half
+        the smallest size; 0 compiles afresh at every evaluation).
 
     Returns
     -------
@@ -282,7 +291,24 @@ def run(
         force_ext = lambda t, pos: fixed  # noqa: E731
     tol = scene.tol if tol is None else tol
     relative = scene.relative if relative is None else relative
-    counter = {"n": 0}
+    skin = 0.5 * ell if skin is None else skin
+    if isinstance(skin, bool) or not isinstance(skin, int | float) or not (math.isfinite(skin) and skin >= 0):
+        raise SceneError(f"skin: expected a distance >= 0 (m); got {skin!r}")
+    counter = {"n": 0, "compiles": 0}
+    current = {"plan": None}
+
+    def model_at(pos, ang):
+        moved = scene.moved(pos, ang)
+        if current["plan"] is not None and skin > 0:
+            try:
+                return compile(moved, tol=tol, relative=relative, plan=current["plan"])
+            except StalePlan:
+                pass
+        counter["compiles"] += 1
+        model = compile(moved, tol=tol, relative=relative, skin=skin)
+        current["plan"] = model.plan
+        return model
+
     wall0 = time.perf_counter()
 
     class _Limit(Exception):
@@ -301,7 +327,7 @@ def run(
             pos, ang = bodies.particles(y)
             if _gaps(scene, pos, sizes, bodies.label, bodies.fixed)[0] <= 0:
                 raise _Overlap
-            model = compile(scene.moved(pos, ang), tol=tol, relative=relative)
+            model = model_at(pos, ang)
             f = model.forces()
             if force_ext is not None:
                 f = f + np.asarray(force_ext(t, pos), dtype=float)
@@ -389,15 +415,12 @@ def run(
     finally:
         if bar is not None:
             bar.close()
-    energies = np.array(
-        [
-            compile(scene.moved(p, a), tol=tol, relative=relative).energy()
-            for p, a in zip(positions, angles, strict=True)
-        ]
-    )
+    energies = np.array([model_at(p, a).energy() for p, a in zip(positions, angles, strict=True)])
     err = None
     if error:
         ts2, p2, _, _, _, _ = integrate(min(rtol * 100, 1e-2), None)
         m = min(len(ts), len(ts2))
         err = float(np.max(np.abs(positions[:m] - p2[:m])))
-    return Trajectory(ts, positions, angles, energies, stop, t_stop, counter["n"], err, merges)
+    return Trajectory(
+        ts, positions, angles, energies, stop, t_stop, counter["n"], err, merges, counter["compiles"]
+    )
