@@ -1,0 +1,47 @@
+"""A compiled plan reused along a trajectory: the same numbers, honest bounds, stale beyond its skin."""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from capsym.scene import Scene, compile
+from capsym.scene.compile import StalePlan
+from capsym.scene.dynamics import run
+
+CROWD = Path(__file__).resolve().parents[1] / "examples" / "crowd_on_post.toml"
+
+
+def _crowd(n):
+    s = Scene.from_toml(CROWD)
+    return dataclasses.replace(s, particles=s.particles[:n])
+
+
+def test_planned_model_matches_a_fresh_compile_inside_the_skin():
+    s = _crowd(8)
+    a = 5e-6
+    m0 = compile(s, skin=a / 2)
+    rng = np.random.default_rng(3)
+    start = np.array([p.shape.centre for p in s.particles])
+    for _ in range(3):
+        step = rng.uniform(-1, 1, (8, 2))
+        step *= 0.45 * a / np.hypot(*step.T).max()
+        moved = s.moved(start + step, rng.uniform(-0.3, 0.3, 8))
+        planned, fresh = compile(moved, plan=m0.plan), compile(moved)
+        assert planned.error_bound <= s.tol * abs(planned.energy())
+        gap = abs(planned.energy() - fresh.energy())
+        assert gap <= planned.error_bound + fresh.error_bound
+    with pytest.raises(StalePlan):
+        compile(s.moved(start + [0.6 * a, 0.0], np.zeros(8)), plan=m0.plan)
+
+
+def test_reduced_crowd_reuses_its_plan_along_the_same_trajectory():
+    s = _crowd(20)
+    fresh = run(s, 0.1, n_out=5, progress=False, skin=0.0)
+    reused = run(s, 0.1, n_out=5, progress=False)
+    assert fresh.compiles == fresh.evaluations + len(fresh.t)  # every evaluation and output compiled
+    assert reused.compiles <= 3 < reused.evaluations
+    assert reused.stop == fresh.stop == "end"
+    # the same trajectory, within the integrator's own tolerance (rtol 1e-6 of a size)
+    assert np.abs(reused.positions - fresh.positions).max() <= 1e-6 * 5e-6
