@@ -33,7 +33,7 @@ def test_planned_model_matches_a_fresh_compile_inside_the_skin():
         gap = abs(planned.energy() - fresh.energy())
         assert gap <= planned.error_bound + fresh.error_bound
     with pytest.raises(StalePlan):
-        compile(s.moved(start + [0.6 * a, 0.0], np.zeros(8)), plan=m0.plan)
+        compile(s.moved(start + np.array([0.6 * a, 0.0]), np.zeros(8)), plan=m0.plan)
 
 
 def test_reduced_crowd_reuses_its_plan_along_the_same_trajectory():
