@@ -45,3 +45,19 @@ def test_reduced_crowd_reuses_its_plan_along_the_same_trajectory():
     assert reused.stop == fresh.stop == "end"
     # the same trajectory, within the integrator's own tolerance (rtol 1e-6 of a size)
     assert np.abs(reused.positions - fresh.positions).max() <= 1e-6 * 5e-6
+
+
+def test_a_tolerance_out_of_reach_stops_the_run():
+    """One disk migrating in from 3 post radii: the host modes' bound grows toward the post,
+    so 1e-7 goes out of reach on the way; the run stops there and says why."""
+    from capsym.meniscus import Circle, Particle, quadrupole
+    from capsym.scene import Micropost
+
+    a, Rm = 5e-6, 1e-4
+    scene = Scene(
+        [Particle(Circle((0.0, 3 * Rm), a), quadrupole(25e-9, np.pi / 2))],
+        interface=Micropost(Rm=Rm, psi=0.28),
+    )
+    path = run(scene, 10.0, n_out=3, tol=1e-7, relative=True, progress=False)
+    assert path.stop == "tol" and 0 < path.t_stop < 10.0
+    assert "not reachable" in path.unreachable and np.isfinite(path.energies[0])

@@ -41,7 +41,8 @@ __all__ = ["Trajectory", "run"]
 class Trajectory:
     """A run: times (s), positions (m, shape (M, N, 2)), turns from the start (rad, (M, N)),
     energies (J), why it stopped (``"end"``, ``"contact i j"``, ``"post k"``, ``"held"`` when
-    merging left no body free, ``"steps"``, ``"time"``), the stop time, the number of right-hand-side evaluations, and (with
+    merging left no body free, ``"steps"``, ``"time"``, ``"tol"`` when the tolerance became out
+    of reach (``Trajectory.unreachable`` says why; that point's energy is NaN)), the stop time, the number of right-hand-side evaluations, and (with
     ``error=True``) the largest position difference from a run at 100 x looser ``rtol`` (m)."""
 
     t: np.ndarray
@@ -54,6 +55,7 @@ class Trajectory:
     error: float | None = None
     merges: tuple = ()  # (time (s), "contact i j" or "post k") for each merge
     compiles: int = 0  # fresh compiles (the plan made again); the other evaluations reuse it
+    unreachable: str | None = None  # with stop "tol": the compiler's message
 
     def to_csv(self, path) -> None:
         """One row per time and particle: t, particle, x, y, angle, energy (SI units)."""
@@ -296,6 +298,7 @@ def run(
         raise SceneError(f"skin: expected a distance >= 0 (m); got {skin!r}")
     counter = {"n": 0, "compiles": 0}
     current = {"plan": None}
+    unreachable = {"why": None}
 
     def model_at(pos, ang):
         moved = scene.moved(pos, ang)
@@ -305,7 +308,13 @@ def run(
             except StalePlan:
                 pass
         counter["compiles"] += 1
-        model = compile(moved, tol=tol, relative=relative, skin=skin)
+        try:
+            model = compile(moved, tol=tol, relative=relative, skin=skin)
+        except SceneError as why:
+            if not str(why).startswith("tol:"):
+                raise
+            unreachable["why"] = str(why)
+            raise _Limit("tol") from None
         current["plan"] = model.plan
         return model
 
@@ -415,12 +424,29 @@ def run(
     finally:
         if bar is not None:
             bar.close()
-    energies = np.array([model_at(p, a).energy() for p, a in zip(positions, angles, strict=True)])
+
+    def energy_at(p, a):
+        try:
+            return model_at(p, a).energy()
+        except _Limit:
+            return math.nan  # the tolerance is out of reach there: the run stopped with "tol"
+
+    energies = np.array([energy_at(p, a) for p, a in zip(positions, angles, strict=True)])
     err = None
     if error:
         ts2, p2, _, _, _, _ = integrate(min(rtol * 100, 1e-2), None)
         m = min(len(ts), len(ts2))
         err = float(np.max(np.abs(positions[:m] - p2[:m])))
     return Trajectory(
-        ts, positions, angles, energies, stop, t_stop, counter["n"], err, merges, counter["compiles"]
+        ts,
+        positions,
+        angles,
+        energies,
+        stop,
+        t_stop,
+        counter["n"],
+        err,
+        merges,
+        counter["compiles"],
+        unreachable["why"],
     )
