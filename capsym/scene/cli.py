@@ -61,12 +61,19 @@ def _run(args):
         max_steps=args.max_steps,
         time_limit=args.time_limit,
         progress=None if not args.quiet else False,
+        on_contact=args.on_contact,
+        skin=args.skin,
     )
     if args.out:
         path.to_csv(args.out)
     if args.plot:
         path.plot(args.plot, scene)
-    print(f"stopped: {path.stop} at t = {path.t_stop:.6g} s after {path.evaluations} evaluations")
+    print(
+        f"stopped: {path.stop} at t = {path.t_stop:.6g} s after {path.evaluations} evaluations"
+        f" ({path.compiles} fresh compiles, {len(path.merges)} merges)"
+    )
+    if path.unreachable:
+        print(path.unreachable)
     return 0
 
 
@@ -124,6 +131,15 @@ def add_commands(sub) -> None:
     p.add_argument("--out", help="trajectory CSV")
     p.add_argument("--plot", help="image of the paths")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--on-contact", choices=("stop", "merge"), default="stop", help="at contact (default stop)"
+    )
+    p.add_argument(
+        "--skin",
+        type=float,
+        default=None,
+        help="m a particle moves before the plan is made again (default a/2)",
+    )
     p.set_defaults(run=_guarded(_run))
     p = group.add_parser("sweep", help="a parameter grid, each point a Dask task")
     p.add_argument("scene")
