@@ -568,10 +568,11 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             raise StalePlan("a particle moved beyond the plan's skin")
 
     # the scale of the energy, for a relative tolerance: host terms and the nearest pairs' leading terms
-    E_host, F_host, T_host, _, _ = _host_terms(prep, scene, ell, math.inf)
     from scipy.spatial import cKDTree
 
-    tree = cKDTree(np.column_stack([prep.z.real, prep.z.imag]))
+    if plan is None:  # (a plan has its scale and its pairs)
+        E_host, F_host, T_host, _, _ = _host_terms(prep, scene, ell, math.inf)
+        tree = cKDTree(np.column_stack([prep.z.real, prep.z.imag]))
     if plan is not None:
         tol_abs = plan["tol_abs"]
     elif relative and _scale is not None:
