@@ -61,3 +61,14 @@ def test_a_tolerance_out_of_reach_stops_the_run():
     path = run(scene, 10.0, n_out=3, tol=1e-7, relative=True, progress=False)
     assert path.stop == "tol" and 0 < path.t_stop < 10.0
     assert "not reachable" in path.unreachable and np.isfinite(path.energies[0])
+
+
+def test_a_bad_skin_is_one_error_naming_it():
+    from capsym.scene import SceneError
+
+    s = _crowd(3)
+    for bad in (-1e-6, float("nan"), "1", True):
+        with pytest.raises(SceneError, match="skin"):
+            compile(s, skin=bad)
+        with pytest.raises(SceneError, match="skin"):
+            run(s, 1.0, skin=bad, progress=False)
