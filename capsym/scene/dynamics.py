@@ -16,7 +16,7 @@ gap between two footprints' bounding circles, or between a particle and the post
 With ``on_contact="merge"`` a contact joins the two bodies into one rigid body instead of
 stopping: it translates with the summed force against the summed translational drag, about
 its centre of drag X = sum zeta_t,k x_k / sum zeta_t,k, and turns with the summed torque
-about X, sum (T_k + (x_k - X) x F_k), against sum (zeta_r,k + zeta_t,k |x_k - X|^2) (each
+about X, sum (T_k + (x_k - X) x F_k), against sum (zeta_r,k + zeta_t,k abs(x_k - X)^2) (each
 member's own drag, no hydrodynamic interaction between members); a body that touches the
 post stays there.  The run then stops at the end time, when no body is free, or at a limit.
 """
