@@ -63,6 +63,7 @@ __all__ = [
     "polygon_level",
     "quadrupole_data",
     "report",
+    "rounded_polygon",
     "rounded_rectangle",
     "scene",
     "smoothed_polygon",
@@ -144,6 +145,9 @@ class Hole:
             X = ((x - cx) * c + (y - cy) * s) / a
             Y = (-(x - cx) * s + (y - cy) * c) / b
             return np.hypot(X, Y)
+        if self.kind == "arcs":
+            # |x - c| / extent: <= 1 on the whole footprint, so theta = 1 on its contact line
+            return np.hypot(x - cx, y - cy) / self.extent()
         if self.kind == "polygon":
             # 1 + (signed distance-like level) / (the polygon's inradius-like scale)
             return 1.0 + polygon_level(self.params, x, y)[0] / self.params[0]
@@ -162,6 +166,8 @@ class Hole:
             if angle:
                 occ.rotate([(2, tag)], cx, cy, 0.0, 0.0, 0.0, 1.0, angle)
             return tag
+        if self.kind == "arcs":
+            return _build_arcs(occ, _arc_pieces(self.params))
         if self.kind == "polygon":
             pts = _polygon_points(self.params, self.centre, 2400)
             tags = [occ.addPoint(px, py, 0.0) for px, py in pts]
@@ -175,6 +181,8 @@ class Hole:
         if self.kind == "polygon":
             f, gx, gy = polygon_level(self.params, x, y)
             return f / np.hypot(gx, gy)
+        if self.kind == "arcs":
+            return _arc_distance(_arc_pieces(self.params), x, y)
         eps = 1e-6
         g = self.gauge(x, y) - 1.0
         gx = (self.gauge(x + eps, y) - self.gauge(x - eps, y)) / (2 * eps)
@@ -204,6 +212,8 @@ class Hole:
         if self.kind == "polygon":
             v = np.asarray(self.params[2:]).reshape(-1, 2)
             return [(float(px), float(py)) for px, py in v]
+        if self.kind == "arcs":  # the middle of every arc, convex or reflex
+            return [tuple(map(float, c + r * m)) for c, r, m in _arc_pieces(self.params)["middles"]]
         if self.kind == "rectangle":
             hx, hy, r = self.params
             d = r * (1.0 - 1.0 / math.sqrt(2.0))
@@ -216,8 +226,9 @@ class Hole:
             return self.params[0]
         if self.kind == "ellipse":
             return self.params[0]
-        if self.kind == "polygon":
-            v = np.asarray(self.params[2:]).reshape(-1, 2) - np.asarray(self.centre)
+        if self.kind in ("polygon", "arcs"):
+            v = np.asarray(self.params[2:] if self.kind == "polygon" else self.params[1:]).reshape(-1, 2)
+            v = v - np.asarray(self.centre)
             return float(np.max(np.hypot(v[:, 0], v[:, 1])))
         return math.hypot(self.params[0], self.params[1])
 
@@ -311,6 +322,108 @@ def rounded_rectangle(
         raise ValueError(f"corner_radius must lie in (0, {min(half_x, half_y)}), got {corner_radius}")
     params = (float(half_x), float(half_y), float(corner_radius))
     return Hole("rectangle", (float(centre[0]), float(centre[1])), params, data, reach)
+
+
+def _arc_pieces(params):
+    """Tangent points, arc centres and signed turns of a polygon rounded by arcs.
+
+    Each corner's arc centre is where the two edge lines, each moved by r to the side the
+    arc lies on (the inside at a convex corner, the outside at a reflex one), meet; the
+    tangent points are the centre's feet on the two edges.
+    """
+    r = params[0]
+    v = np.asarray(params[1:]).reshape(-1, 2)
+    n = len(v)
+    out = {"points": [], "centres": [], "convex": [], "middles": []}
+    for k in range(n):
+        a, b, c = v[k - 1], v[k], v[(k + 1) % n]
+        e1, e2 = (b - a) / np.linalg.norm(b - a), (c - b) / np.linalg.norm(c - b)
+        turn = e1[0] * e2[1] - e1[1] * e2[0]
+        side = 1.0 if turn > 0 else -1.0  # left of the edges (inside) for a convex corner
+        n1, n2 = side * np.array([-e1[1], e1[0]]), side * np.array([-e2[1], e2[0]])
+        # centre = a + r n1 + s e1 = b + r n2 + t e2: a 2 x 2 system for s, t
+        m = np.column_stack([e1, -e2])
+        s_t = np.linalg.solve(m, (b + r * n2) - (a + r * n1))
+        centre = a + r * n1 + s_t[0] * e1
+        p_in, p_out = centre - r * n1, centre - r * n2
+        mid = -(n1 + n2) / np.linalg.norm(n1 + n2)
+        out["points"].append((p_in, p_out))
+        out["centres"].append(centre)
+        out["convex"].append(turn > 0)
+        out["middles"].append((centre, r, mid))
+    return out
+
+
+def _build_arcs(occ, pieces) -> int:
+    """The rounded polygon as OCC lines and exact circle arcs (each less than a half turn)."""
+    pts, centres = pieces["points"], pieces["centres"]
+    n = len(pts)
+    tags = [(occ.addPoint(*p_in, 0.0), occ.addPoint(*p_out, 0.0)) for p_in, p_out in pts]
+    curves = []
+    for k in range(n):
+        c = occ.addPoint(*centres[k], 0.0)
+        curves.append(occ.addCircleArc(tags[k][0], c, tags[k][1]))
+        curves.append(occ.addLine(tags[k][1], tags[(k + 1) % n][0]))
+    return occ.addPlaneSurface([occ.addCurveLoop(curves)])
+
+
+def _arc_distance(pieces, x, y):
+    """Unsigned distance from (x, y) to the rounded polygon (its segments and arcs)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    pts, centres = pieces["points"], pieces["centres"]
+    n = len(pts)
+    best = np.full(np.broadcast(x, y).shape, np.inf)
+    for k in range(n):
+        p, q = pts[k][1], pts[(k + 1) % n][0]
+        d = q - p
+        t = np.clip(((x - p[0]) * d[0] + (y - p[1]) * d[1]) / (d @ d), 0.0, 1.0)
+        best = np.minimum(best, np.hypot(x - p[0] - t * d[0], y - p[1] - t * d[1]))
+        c = centres[k]
+        r = np.linalg.norm(pts[k][0] - c)
+        a0 = np.arctan2(*(pts[k][0] - c)[::-1])
+        a1 = np.arctan2(*(pts[k][1] - c)[::-1])
+        span = (a1 - a0 + np.pi) % (2 * np.pi) - np.pi  # the short way round
+        at = (np.arctan2(y - c[1], x - c[0]) - a0 + np.pi) % (2 * np.pi) - np.pi
+        within = (at * span >= 0) & (np.abs(at) <= np.abs(span))
+        best = np.where(within, np.minimum(best, np.abs(np.hypot(x - c[0], y - c[1]) - r)), best)
+    return best
+
+
+def arc_area(hole: Hole) -> float:
+    """Area of a polygon rounded by arcs: the tangent points' polygon plus each convex
+    arc's circular segment, less each reflex one's."""
+    pieces = _arc_pieces(hole.params)
+    r = hole.params[0]
+    ring = np.array([p for pair in pieces["points"] for p in pair])
+    x, y = ring[:, 0], ring[:, 1]
+    area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    for (p_in, p_out), convex in zip(pieces["points"], pieces["convex"], strict=True):
+        half = math.asin(min(1.0, np.linalg.norm(p_out - p_in) / (2 * r)))
+        segment = 0.5 * r * r * (2 * half - math.sin(2 * half))
+        area += segment if convex else -segment
+    return area
+
+
+def rounded_polygon(vertices, corner_radius: float, data: Data, reach: float = 1.4) -> Hole:
+    """Any simple polygon (vertices counter-clockwise), every corner, convex or reflex, cut
+    by the circular arc of radius ``corner_radius`` tangent to both its edges; meshed from
+    exact OCC lines and arcs.  The centre is the polygon's area centroid; the force weight
+    is 1 within the footprint's extent about it and falls to 0 at ``reach`` times that."""
+    v = np.asarray(vertices, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
+        raise ValueError(f"vertices must be (n >= 3, 2); got shape {v.shape}")
+    x, y = v[:, 0], v[:, 1]
+    w = x * np.roll(y, -1) - np.roll(x, -1) * y
+    if w.sum() <= 0:
+        raise ValueError("vertices must run counter-clockwise")
+    centre = (
+        np.sum((x + np.roll(x, -1)) * w) / (3 * w.sum()),
+        np.sum((y + np.roll(y, -1)) * w) / (3 * w.sum()),
+    )
+    if not corner_radius > 0:
+        raise ValueError(f"corner_radius must be > 0, got {corner_radius}")
+    params = (float(corner_radius), *map(float, v.ravel()))
+    return Hole("arcs", (float(centre[0]), float(centre[1])), params, data, reach)
 
 
 # ---------------------------------------------------------------- meshing
@@ -530,6 +643,7 @@ def solve(
     far: float = 8.0,
     corner: float = 0.3,
     lc: float = math.inf,
+    free: Sequence[int] = (),
 ):
     """Solve Laplace's equation (with gravity: (laplacian - 1/lc^2) h = 0) in the dish; see the module doc.
 
@@ -546,6 +660,12 @@ def solve(
         Capillary length: the bilinear form gains the mass term u v / lc^2, the energy is
         (1/2) int (|grad h|^2 + h^2 / lc^2), and the stress T_ij gains -(1/2) delta_ij h^2 / lc^2
         (still divergence free on solutions, so the domain form of the forces holds).
+    free : sequence of int
+        Holes whose contact line also heaves and tilts rigidly: their data become
+        data + a + b (x - cx) + c (y - cy), with (a, b, c) minimising the energy plus
+        (1/2) A (b^2 + c^2), A the footprint's area (the projected-area bookkeeping of a
+        tilted contact line; ``arcs`` footprints only).  By superposition: one solve per
+        rigid mode on the same factorisation, then a 3 x 3 linear system per free hole.
 
     Returns
     -------
@@ -588,7 +708,24 @@ def solve(
     )
     u = x.copy()
     u[interior] = lu.solve(b)
-    energy = 0.5 * float(u @ (K @ u))
+    tilt_area = np.zeros(0)
+    if free:
+        modes = []
+        for k in free:
+            n, (cx, cy) = owners[k], holes[k].centre
+            for values in (1.0, mesh.doflocs[0, n] - cx, mesh.doflocs[1, n] - cy):
+                g = np.zeros(basis.N)
+                g[n] = values
+                _, bk, xk, _ = skfem.condense(K, x=g, D=D)
+                uk = xk.copy()
+                uk[interior] = lu.solve(bk)
+                modes.append(uk)
+            tilt_area = np.concatenate([tilt_area, [0.0, arc_area(holes[k]), arc_area(holes[k])]])
+        U = np.column_stack(modes)
+        KU = (K @ U).T
+        q = np.linalg.solve(KU @ U + np.diag(tilt_area), -KU @ u)
+        u = u + U @ q
+    energy = 0.5 * float(u @ (K @ u)) + (0.5 * float(tilt_area @ (q * q)) if free else 0.0)
 
     # domain form of the stress integrals
     w = basis.interpolate(u)

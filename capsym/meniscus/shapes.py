@@ -225,7 +225,10 @@ def _segments_cross(p, q, a, b) -> bool:
     if ((d1 > 0 > d2) or (d1 < 0 < d2)) and ((d3 > 0 > d4) or (d3 < 0 < d4)):
         return True
     return (
-        (d1 == 0 and on(a, b, p)) or (d2 == 0 and on(a, b, q)) or (d3 == 0 and on(p, q, a)) or (d4 == 0 and on(p, q, b))
+        (d1 == 0 and on(a, b, p))
+        or (d2 == 0 and on(a, b, q))
+        or (d3 == 0 and on(p, q, a))
+        or (d4 == 0 and on(p, q, b))
     )
 
 
@@ -309,7 +312,9 @@ class Polygon(Shape):
         _check_simple(v)
         signed = 0.5 * float(np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1]))
         if signed <= 0:
-            raise ValueError("vertices must be listed counter-clockwise (the polygon's signed area is negative)")
+            raise ValueError(
+                "vertices must be listed counter-clockwise (the polygon's signed area is negative)"
+            )
         convex = bool(np.all(cross > 0))
         rounding = self.rounding if self.rounding is not None else ("smooth" if convex else "arcs")
         if rounding not in ("smooth", "arcs"):
@@ -401,7 +406,9 @@ class Polygon(Shape):
         width *= 2 * np.pi / width.sum()
         perimeter = float(length.sum())
         c0 = min(_FLOOR * perimeter / (2 * np.pi), 0.5 * float(np.min(length / width)))
-        object.__setattr__(self, "_pieces", (start, direction, kappa, length, width, np.cumsum(width) - width, c0))
+        object.__setattr__(
+            self, "_pieces", (start, direction, kappa, length, width, np.cumsum(width) - width, c0)
+        )
         object.__setattr__(self, "_turn", turn)
         # exact area: the polygon's, less each convex corner's cut, plus each reflex fillet
         cut = r * r * (np.tan(np.abs(turn) / 2) - np.abs(turn) / 2)
