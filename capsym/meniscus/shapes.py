@@ -3,9 +3,10 @@
 Every shape is a smooth closed curve z(theta) = x + i y, counter-clockwise, with theta in
 [0, 2 pi) and dz/dtheta known in closed form (or spectrally, for a sampled curve): the
 boundary-integral solver puts its nodes at a smooth reparametrisation of theta, so the
-trapezoidal rule converges spectrally on every shape.  The parameter is the polar angle
-about the centre for a circle, the elliptic angle eta in the ellipse's own frame, and the
-polar angle about the centroid for a (rounded, convex) polygon.
+trapezoidal rule converges spectrally on every smooth shape.  The parameter is the polar
+angle about the centre for a circle, the elliptic angle eta in the ellipse's own frame, the
+polar angle about the vertices' mean for a convex polygon smoothed analytically, and a
+graded arclength for a polygon rounded by exact arcs (C^1 only: a high algebraic order).
 
 Units: any length unit; angles in radians.
 """
@@ -467,7 +468,7 @@ class Polygon(Shape):
             zc = complex(*c)
             turn = np.angle(np.roll(pts - zc, -1) / (pts - zc)).sum()
             d = float(np.min(np.abs(pts - zc)))
-            if abs(turn) > np.pi and (best is None and d > 0 or best is not None and d > clearance):
+            if abs(turn) > np.pi and d > clearance:
                 best, clearance = c, d
                 if best is centroid:
                     break
