@@ -476,7 +476,7 @@ def _scaled(p: Particle, ell: float) -> Particle:
     elif isinstance(s, Ellipse):
         shape = Ellipse(c, s.a / ell, s.b / ell, s.angle)
     elif isinstance(s, Polygon):
-        shape = Polygon(np.asarray(s.vertices) / ell, s.corner_radius / ell)
+        shape = Polygon(np.asarray(s.vertices) / ell, s.corner_radius / ell, rounding=s.rounding)
     else:
         raise SceneError(f"particles: a {type(s).__name__} footprint is not modelled by scenes")
 
