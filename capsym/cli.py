@@ -230,6 +230,8 @@ def _summary(session, result, seconds: float) -> dict:
         "premises": [s.rule for s in result.steps if s.check.value == "premise"],
         "uses": list(result.depends),
         "checks": sorted({s.check.value for s in result.steps}),
+        # each exact integral's independent confirmation: the sample points and the difference
+        "quadrature": [s.detail for s in result.steps if s.check.value == "exact integral"],
         "seconds": round(seconds, 4),
     }
 

@@ -14,6 +14,8 @@ import mpmath
 import sympy as sp
 from sympy.simplify.fu import TR8
 
+from capsym.engine.quadrature import QuadratureFailed, confirm
+
 __all__ = ["Check", "CheckFailed", "Outcome", "bound_violations", "exact_integrals", "is_zero", "run_check"]
 
 
@@ -306,14 +308,21 @@ def _identity(lhs, rhs, **_):
     return Outcome(Check.IDENTITY)
 
 
-def _integral(lhs, rhs, **_):
+def _integral(lhs, rhs, *, where=(), **_):
+    """Evaluated exactly by SymPy and compared symbolically, then confirmed independently
+    by quadrature at sample points inside ``where`` (relations the free symbols satisfy
+    beyond their assumptions, say a pole kept outside the range)."""
     if not (lhs.has(sp.Integral) or rhs.has(sp.Integral)):
         raise CheckFailed("an integral check needs an Integral on one side")
     residual = _difference(exact_integrals(lhs), exact_integrals(rhs))
     _finite(residual, "the evaluated residual")
     if not is_zero(residual):
         raise CheckFailed("the evaluated integral differs from the stated value", residual)
-    return Outcome(Check.INTEGRAL)
+    try:
+        evidence = confirm(lhs, rhs, where=where)
+    except QuadratureFailed as why:
+        raise CheckFailed(f"the exact value is not confirmed: {why}", residual) from None
+    return Outcome(Check.INTEGRAL, evidence)
 
 
 def _series(lhs, rhs, *, order=None, **_):

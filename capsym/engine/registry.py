@@ -316,9 +316,9 @@ def _read_cache(path: Path, *, warn: bool) -> dict[str, list[str]]:
 @functools.cache
 def checker_hash() -> str:
     """A hash of the source of the modules that decide whether a step checks."""
-    from capsym.engine import checks
+    from capsym.engine import checks, quadrature
 
-    return hashlib.sha256(Path(checks.__file__).read_bytes()).hexdigest()
+    return hashlib.sha256(b"".join(Path(m.__file__).read_bytes() for m in (checks, quadrature))).hexdigest()
 
 
 def _digest(check: Check, lhs, rhs, options: dict) -> str:

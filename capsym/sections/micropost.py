@@ -510,6 +510,7 @@ def trajectory_pinned(d: Derivation):
         elapsed,
         rule="t - t_0 = the integral of dL / |dL/dt| from L to L_0 (both beyond L_*)",
         by=Check.INTEGRAL,
+        where=(L**2 > l2, L_0**2 > l2),
     )
     value = elapsed.subs({l2: stall2, b: paper_b})
     d.step(
