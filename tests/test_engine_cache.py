@@ -59,10 +59,11 @@ def test_checker_hash_follows_the_checks_source():
     import hashlib
     from pathlib import Path
 
-    from capsym.engine import checks
+    from capsym.engine import checks, quadrature
 
     registry.checker_hash.cache_clear()
-    assert registry.checker_hash() == hashlib.sha256(Path(checks.__file__).read_bytes()).hexdigest()
+    sources = b"".join(Path(m.__file__).read_bytes() for m in (checks, quadrature))
+    assert registry.checker_hash() == hashlib.sha256(sources).hexdigest()
 
 
 def test_results_are_recalled_only_while_their_sources_are_unchanged(tmp_path, monkeypatch):

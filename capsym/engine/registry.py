@@ -103,6 +103,17 @@ class Session:
         self.repeats = 0  # checks recalled from earlier in this session
         self.proofs = 0  # checks run
 
+    @classmethod
+    def cached(cls) -> Session:
+        """A session on the caches ``capsym check`` keeps (the user's cache directory): a
+        result whose sources are unchanged is recalled as derived, not proved again; what it
+        derives is saved when the process ends.  ``Session()`` has no cache and proves all."""
+        import atexit
+
+        session = cls(default_cache_path())
+        atexit.register(session.save_if_grown)
+        return session
+
     def derive(self, key: str) -> Result:
         if key not in self._results:
             registry = {e.key: e for e in entries()}
