@@ -103,6 +103,17 @@ class Session:
         self.repeats = 0  # checks recalled from earlier in this session
         self.proofs = 0  # checks run
 
+    @classmethod
+    def cached(cls) -> Session:
+        """A session on the caches ``capsym check`` keeps (the user's cache directory): a
+        result whose sources are unchanged is recalled as derived, not proved again; what it
+        derives is saved when the process ends.  ``Session()`` has no cache and proves all."""
+        import atexit
+
+        session = cls(default_cache_path())
+        atexit.register(session.save_if_grown)
+        return session
+
     def derive(self, key: str) -> Result:
         if key not in self._results:
             registry = {e.key: e for e in entries()}
@@ -316,9 +327,9 @@ def _read_cache(path: Path, *, warn: bool) -> dict[str, list[str]]:
 @functools.cache
 def checker_hash() -> str:
     """A hash of the source of the modules that decide whether a step checks."""
-    from capsym.engine import checks
+    from capsym.engine import checks, quadrature
 
-    return hashlib.sha256(Path(checks.__file__).read_bytes()).hexdigest()
+    return hashlib.sha256(b"".join(Path(m.__file__).read_bytes() for m in (checks, quadrature))).hexdigest()
 
 
 def _digest(check: Check, lhs, rhs, options: dict) -> str:
