@@ -196,11 +196,23 @@ def _check(args) -> int:
         )
         print("steps: " + ", ".join(f"{n} {k}" for k, n in kinds.most_common()))
         readings = Counter(r.reading for r, _ in rows if r.reading)
-        print(
-            "printed forms read by the LaTeX parser: "
-            + ", ".join(f"{readings[k]} {w}" for k, w in _READINGS.items())
-            + f"; {sum(r.printed_is_derived for r, _ in rows)} transcriptions are the derived expression itself"
+        derived_itself = (
+            f"{sum(r.printed_is_derived for r, _ in rows)} transcriptions are the derived expression itself"
         )
+        from capsym.engine.printed import parser_available
+
+        if not parser_available():
+            # without antlr every reading is "unparsed": say why rather than count them
+            print(
+                "printed forms not read: SymPy's LaTeX parser needs antlr4-python3-runtime 4.11 "
+                f'(pip install "capsym[test]"); {derived_itself}'
+            )
+        else:
+            print(
+                "printed forms read by the LaTeX parser: "
+                + ", ".join(f"{readings[k]} {w}" for k, w in _READINGS.items())
+                + f"; {derived_itself}"
+            )
         print(
             f"checks: {session.proofs} run now, {session.hits} from the cache, "
             f"{session.repeats} repeated in this run; {session.recalled} results recalled "

@@ -30,6 +30,19 @@ def test_check_table_and_progress(derived, capsys):
     assert "ok (" in out.err
     kept = sum(_survives_pickling(derived.derive(e.key)) for e in entries())  # the rest is re-derived
     assert f"{kept} results recalled unchanged" in out.out and kept >= 0.9 * len(entries())
+    assert "printed forms read by the LaTeX parser" in out.out  # the test extra has antlr
+
+
+def test_check_says_why_printed_forms_were_not_read(derived, monkeypatch, capsys):
+    """Without antlr (a bare install) the check says the parser is missing, not that
+    every printed form "could not be parsed"."""
+    from capsym.engine import printed
+
+    monkeypatch.setattr(printed, "_parser", lambda: None)
+    assert main(["check"]) == 0
+    out = capsys.readouterr().out
+    assert "printed forms not read: SymPy's LaTeX parser needs antlr4-python3-runtime" in out
+    assert "could not be parsed" not in out
 
 
 def test_no_cache_rederives_and_reproves(derived, monkeypatch, capsys):

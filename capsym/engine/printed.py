@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-__all__ = ["Reading", "flat_name", "normalise", "read_printed"]
+__all__ = ["Reading", "flat_name", "normalise", "parser_available", "read_printed"]
 
 
 @dataclass(frozen=True)
@@ -219,6 +219,11 @@ def _parser():
     except ImportError:
         return None
     return parse_latex
+
+
+def parser_available() -> bool:
+    """Whether SymPy's LaTeX parser can run (it needs antlr4-python3-runtime 4.11)."""
+    return _parser() is not None
 
 
 def read_printed(tex: str, printed: sp.Basic, same: Callable[[sp.Basic, sp.Basic], bool]) -> Reading:
