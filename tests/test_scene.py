@@ -230,3 +230,31 @@ def test_explain_lists_every_choice():
     assert "budget" in text and "pairs" in text
     assert sum(v["spent (J)"] for v in data["budget"].values()) == pytest.approx(data["error bound (J)"])
     assert data["error bound (J)"] <= data["tolerance (J)"]
+
+
+def test_random_close_scenes_forces_and_torques_within_bound():
+    """The same random close scenes: |F - F_solver| <= force_bound and |T - T_solver| <= torque_bound
+    for every particle (the reference's own a-posteriori error allowed), and a bound 10x smaller
+    fails in some case (the test can fail)."""
+    rng = np.random.default_rng(7)
+    worst_f = worst_t = 0.0
+    for _ in range(8):
+        n = int(rng.integers(3, 7))
+        centres = []
+        while len(centres) < n:
+            c = rng.uniform(-2.5 * n, 2.5 * n, 2)
+            if all(np.hypot(*(c - d)) > 2.4 for d in centres):
+                centres.append(c)
+        hs, als = rng.uniform(-0.01, 0.01, n), rng.uniform(0, np.pi, n)
+        sol = _reference(centres, hs, als)
+        ref = sol.force_error
+        for tol in (1e-2, 1e-4, 1e-7):
+            m = compile(_scene(centres, hs, als), tol=tol, relative=True)
+            ef = np.hypot(*(m.forces() / (GAMMA * ELL) - sol.forces).T)
+            et = np.abs(m.torques() / (GAMMA * ELL**2) - sol.torques)
+            fb, tb = m.force_bound / (GAMMA * ELL), m.torque_bound / (GAMMA * ELL**2)
+            assert np.all(ef <= fb + math.sqrt(2) * ref), (n, tol, ef, fb, m.pairs)
+            assert np.all(et <= tb + ref), (n, tol, et, tb, m.pairs)
+            worst_f = max(worst_f, float(np.max(ef - math.sqrt(2) * ref) / np.max(fb)))
+            worst_t = max(worst_t, float(np.max(et - ref) / np.max(tb)))
+    assert worst_f > 0.1 and worst_t > 0.1, (worst_f, worst_t)

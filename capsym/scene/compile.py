@@ -63,7 +63,7 @@ from capsym import pair as pairs
 from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.meniscus.heights import Constant, Undulation, _Sum
-from capsym.scene import host_modes, post_reflection, three_body
+from capsym.scene import gradient_bounds, host_modes, post_reflection, three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
 __all__ = ["Model", "StalePlan", "compile"]
@@ -120,6 +120,9 @@ class Model:
     _forces: np.ndarray
     _torques: np.ndarray
     _bound: float
+    _force_bound: np.ndarray
+    _torque_bound: np.ndarray
+    gradient_bounds: dict
     tol_abs: float
     budget: dict
     pairs: dict
@@ -147,6 +150,19 @@ class Model:
     def error_bound(self) -> float:
         """A bound on the energy's error (J): the sum of the bounds of every approximation."""
         return self._bound * self.unit
+
+    @property
+    def force_bound(self) -> np.ndarray:
+        """(N,) bounds on |F_k - F_k,true| (N), from the gradients of the terms ``error_bound``
+        covers (``capsym.scene.gradient_bounds``): bounded for the neglected pairs, the
+        unlisted tail and the series pairs; estimated for the exact pairs' radial part, the
+        three-body, post and host rests and the cluster solves (``explain()`` lists which)."""
+        return self._force_bound * (self.unit / self.ell)
+
+    @property
+    def torque_bound(self) -> np.ndarray:
+        """(N,) bounds on |T_k - T_k,true| (N m), as ``force_bound``."""
+        return self._torque_bound * self.unit
 
     def explain(self, as_dict: bool = False):
         """Every choice: pairs by method, terms dropped with their bounds, the budget's use."""
@@ -363,7 +379,8 @@ def _packing(prep, rc, p):
 
 
 def _pair_values(method, order, r, a, q1, q2, theta):
-    """Energy, dE/dr, dE/dtheta, the two Wirtinger derivatives, and the error, per pair."""
+    """Energy, dE/dr, dE/dtheta, the two Wirtinger derivatives, the error, and the errors of
+    R, P and of the radial forces of the self and symmetric pairs (for the force bounds)."""
     one, zero = np.ones_like(r), np.zeros_like(r)
     if method == "series":
         R, P, eR, eP = _far_RP(r, a, order)
@@ -376,8 +393,8 @@ def _pair_values(method, order, r, a, q1, q2, theta):
     with warnings.catch_warnings():
         # capsym.bipolar stores the complex step's error estimates in a real array (harmless)
         warnings.simplefilter("ignore", np.exceptions.ComplexWarning)
-        fR, _ = pairs.force(r, a=a, h1=one, h2=zero, **kw)
-        fS, _ = pairs.force(r, a=a, h1=one, h2=one, **kw)
+        fR, eFR = pairs.force(r, a=a, h1=one, h2=zero, **kw)
+        fS, eFS = pairs.force(r, a=a, h1=one, h2=one, **kw)
     dR, dP = -fR, -(fS - 2 * fR)
     e4 = np.exp(4j * theta)
     mix = q1 * q2 * e4
@@ -387,7 +404,8 @@ def _pair_values(method, order, r, a, q1, q2, theta):
     W1 = np.conj(q1) * R + q2 * e4 * P / 2
     W2 = np.conj(q2) * R + q1 * e4 * P / 2
     err = (np.abs(q1) ** 2 + np.abs(q2) ** 2) * eR + np.abs(q1 * q2) * eP
-    return E, dE_dr, dE_dth, W1, W2, err
+    errs = tuple(np.abs(np.real(v)) * np.ones_like(r) for v in (eR, eP, eFR, eFS))
+    return E, dE_dr, dE_dth, W1, W2, err, errs
 
 
 # ---------------------------------------------------------------- clusters
@@ -668,6 +686,18 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         neglected = np.zeros(len(r), bool)
         neglected[take[far[take]]] = True
     spent["neglected"] = float(tail + bound[neglected].sum())
+    # the forces' and torques' error bounds (``capsym.scene.gradient_bounds``), per particle
+    qa = np.where(prep.ok, np.abs(prep.Q), prep.amp)
+    dq = np.hypot(np.abs(prep.dQhost[:, 0]), np.abs(prep.dQhost[:, 1]))
+    fb_neg, tb_neg = gradient_bounds.neglected(
+        n, i_idx[neglected], j_idx[neglected], r[neglected], a_pair[neglected], qe, qa, dq
+    )
+    fb_tail, tb_tail = (np.zeros(n), np.zeros(n))
+    if tail > 0:
+        fb_tail, tb_tail = gradient_bounds.tail(
+            n, rc, prep.a.max(), qe, qa, dq, lambda p: _packing(prep, rc, p)
+        )
+    fb_pairs, tb_pairs = np.zeros(n), np.zeros(n)
 
     # clusters: pairs the pair law cannot take, then by distance until the three-body bound fits
     must = ~neglected & ~law
@@ -840,7 +870,10 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         kind, ordr = ("series", int(m.split()[1])) if m.startswith("series") else ("exact", 0)
         i, j = i_idx[idx], j_idx[idx]
         q1, q2 = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
-        e, dr, dth, W1, W2, err = _pair_values(kind, ordr, r[idx], a_pair[idx], q1, q2, theta[idx])
+        e, dr, dth, W1, W2, err, errs = _pair_values(kind, ordr, r[idx], a_pair[idx], q1, q2, theta[idx])
+        fk, tk = gradient_bounds.kept_pairs(n, i, j, r[idx], qe, qa, dq, *errs)
+        fb_pairs += fk
+        tb_pairs += tk
         E += float(np.sum(e))
         pair_err += float(np.sum(err))
         u = np.exp(1j * theta[idx])
@@ -880,7 +913,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         counts["three-body triples"] = len(ci)
 
     # cluster solves: replace their members' host terms and intra-cluster pairs
-    clusters = []
+    clusters, cluster_force_errors = [], []
     for g in groups:
         sol, extra = _cluster_solve(scene, g, ell, share["clusters"] / max(len(groups), 1))
         g = np.asarray(g)
@@ -896,8 +929,38 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             }
         )
         pair_err += float(sol.error)
+        cluster_force_errors.append(float(sol.force_error))
     spent["clusters"] = float(sum(c["error"] for c in clusters))
     bound = float(sum(spent.values()))
+    # the parts bounded in energy only: their forces and torques estimated
+    spacing = np.full(n, math.inf)
+    if len(r):
+        np.minimum.at(spacing, i_idx, r)
+        np.minimum.at(spacing, j_idx, r)
+    if isinstance(iface, Micropost):
+        spacing = np.minimum(spacing, np.abs(prep.z - complex(*iface.centre) / ell))
+    est = sum(spent.get(k, 0.0) for k in ("three-body", "post", "host"))
+    fb_est, tb_est = gradient_bounds.estimate(est, spacing) if est > 0 else (np.zeros(n), np.zeros(n))
+    fb_cl, tb_cl = np.zeros(n), np.zeros(n)
+    for g, sol_err in zip(groups, cluster_force_errors, strict=True):
+        fb_cl[np.asarray(g)] += math.sqrt(2) * sol_err
+        tb_cl[np.asarray(g)] += sol_err
+    fparts = {
+        "neglected pairs (bounded)": (fb_neg, tb_neg),
+        "unlisted tail (bounded)": (fb_tail, tb_tail),
+        "kept pairs (bounded; exact pairs' radial part estimated)": (fb_pairs, tb_pairs),
+        "three-body, post and host rests (estimated)": (fb_est, tb_est),
+        "cluster solves (estimated)": (fb_cl, tb_cl),
+    }
+    force_bound = sum(v[0] for v in fparts.values())
+    torque_bound = sum(v[1] for v in fparts.values())
+    gradient_info = {
+        k: {
+            "force (N)": float(v[0].max(initial=0.0)) * unit / ell,
+            "torque (N m)": float(v[1].max(initial=0.0)) * unit,
+        }
+        for k, v in fparts.items()
+    }
     t2 = time.perf_counter()
     if plan is not None and bound > (tol * abs(E) if relative else tol_abs) * (1 + 1e-9):
         raise StalePlan("the plan's choices no longer meet the tolerance here")
@@ -933,6 +996,9 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         _forces=np.column_stack([F.real, F.imag]),
         _torques=T,
         _bound=bound,
+        _force_bound=force_bound,
+        _torque_bound=torque_bound,
+        gradient_bounds=gradient_info,
         tol_abs=tol_abs * unit,
         budget={k: {"share (J)": share.get(k, 0.0) * unit, "spent (J)": v * unit} for k, v in spent.items()},
         pairs=pair_info,

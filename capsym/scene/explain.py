@@ -18,6 +18,9 @@ def explain(model, as_dict: bool = False):
         "energy (J)": model.energy(),
         "energy (kT)": model.energy_kT(),
         "error bound (J)": model.error_bound,
+        "force bound (N)": model.force_bound.tolist(),
+        "torque bound (N m)": model.torque_bound.tolist(),
+        "force and torque bounds by part (largest over particles)": model.gradient_bounds,
         "budget": model.budget,
         "pairs": model.pairs,
         "host": model.host,
@@ -37,6 +40,15 @@ def explain(model, as_dict: bool = False):
     ]
     for k, v in data["budget"].items():
         rows.append(f"  {k:<14}  {v['share (J)']:.3e}     {v['spent (J)']:.3e}")
+    fb, tb = data["force bound (N)"], data["torque bound (N m)"]
+    rows += [
+        "",
+        f"force error bound: largest {max(fb, default=0.0):.3e} N, torque {max(tb, default=0.0):.3e} N m "
+        "(per particle in --json; parts marked estimated are not bounds)",
+        "  part                                                       force (N)     torque (N m)",
+    ]
+    for k, v in data["force and torque bounds by part (largest over particles)"].items():
+        rows.append(f"  {k:<58} {v['force (N)']:.3e}     {v['torque (N m)']:.3e}")
     rows += ["", "pairs"]
     for k, v in data["pairs"].items():
         rows.append(f"  {k:<28} {v}")
