@@ -255,6 +255,63 @@ def test_random_close_scenes_forces_and_torques_within_bound():
             fb, tb = m.force_bound / (GAMMA * ELL), m.torque_bound / (GAMMA * ELL**2)
             assert np.all(ef <= fb + math.sqrt(2) * ref), (n, tol, ef, fb, m.pairs)
             assert np.all(et <= tb + ref), (n, tol, et, tb, m.pairs)
-            worst_f = max(worst_f, float(np.max(ef - math.sqrt(2) * ref) / np.max(fb)))
-            worst_t = max(worst_t, float(np.max(et - ref) / np.max(tb)))
+            worst_f = max(worst_f, float(np.max((ef - math.sqrt(2) * ref) / fb)))
+            worst_t = max(worst_t, float(np.max((et - ref) / tb)))
     assert worst_f > 0.1 and worst_t > 0.1, (worst_f, worst_t)
+
+
+def test_neglected_pair_gradient_bound_holds_against_the_exact_pair():
+    """The secant bound of the neglected pairs' force and torque, against the exact pair's
+    radial force and its angular derivatives (central differences of the exact energy)."""
+    from capsym.scene import gradient_bounds
+
+    rng = np.random.default_rng(3)
+    worst = 0.0
+    for r in (4.0, 5.0, 8.0, 15.0, 40.0):
+        h1, h2 = rng.uniform(0.002, 0.01, 2)
+        a1, a2 = rng.uniform(0, np.pi, 2)
+
+        def energy(b1, b2, rr=r, h1=h1, h2=h2):
+            return pair.energy(rr, a=1.0, h1=h1, h2=h2, alpha1=b1, alpha2=b2, tol=1e-14)
+
+        d = 1e-4
+        fr, _ = pair.force(r, a=1.0, h1=h1, h2=h2, alpha1=a1, alpha2=a2, tol=1e-14)
+        dE1 = (energy(a1 + d, a2) - energy(a1 - d, a2)) / (2 * d)
+        dE2 = (energy(a1, a2 + d) - energy(a1, a2 - d)) / (2 * d)
+        force = math.hypot(fr, (dE1 + dE2) / r)  # the line turning by theta turns both alphas by -theta
+        one = np.array([r])
+        fb, tb = gradient_bounds.neglected(
+            2,
+            np.array([0]),
+            np.array([1]),
+            one,
+            np.ones(1),
+            np.array([h1, h2]),
+            np.array([h1, h2]),
+            np.zeros(2),
+        )
+        for k, torque in ((0, abs(dE1)), (1, abs(dE2))):
+            assert force <= fb[k] and torque <= tb[k], (r, force, fb, torque, tb)
+            worst = max(worst, force / fb[k], torque / tb[k])
+    assert worst > 0.1  # a bound 10x smaller fails
+
+
+def test_unlisted_tail_gradient_bound_covers_every_pair_beyond_the_radius():
+    """The tail's packing bound against the sum of each unlisted pair's own bound (a lattice)."""
+    from types import SimpleNamespace
+
+    from capsym.scene import gradient_bounds
+    from capsym.scene.compile import _packing
+
+    g = np.arange(-20, 21) * 2.5
+    z = (g[:, None] + 1j * g[None, :]).ravel()
+    z = z[np.abs(z) < 50]
+    n, rc = len(z), 10.0
+    prep = SimpleNamespace(z=z, a=np.ones(n), inner=np.ones(n))
+    q = np.full(n, 0.01)
+    fb, tb = gradient_bounds.tail(n, rc, 1.0, q, q, np.zeros(n), lambda p: _packing(prep, rc, p))
+    far = np.flatnonzero(np.abs(z) >= rc)
+    fp, tp = gradient_bounds.neglected(
+        n, np.zeros(len(far), int), far, np.abs(z[far]), np.ones(len(far)), q, q, np.zeros(n)
+    )
+    assert fp[0] <= fb[0] and tp[0] <= tb[0], (fp[0], fb[0], tp[0], tb[0])
