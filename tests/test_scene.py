@@ -227,7 +227,9 @@ def test_unreachable_tolerance_says_what_is_achievable():
 def test_explain_lists_every_choice():
     m = compile(_scene([(0, 0), (3, 0), (40, 0)], [0.01, 0.01, 0.01], [0, 0, 0]), tol=1e-6, relative=True)
     text, data = m.explain(), m.explain(as_dict=True)
-    assert "budget" in text and "pairs" in text
+    assert "budget" in text and "pairs" in text and "force error bound" in text and "estimated" in text
+    assert data["force bound (N)"] == pytest.approx(m.force_bound.tolist())
+    assert len(data["torque bound (N m)"]) == 3
     assert sum(v["spent (J)"] for v in data["budget"].values()) == pytest.approx(data["error bound (J)"])
     assert data["error bound (J)"] <= data["tolerance (J)"]
 

@@ -156,7 +156,18 @@ class Model:
         """(N,) bounds on |F_k - F_k,true| (N), from the gradients of the terms ``error_bound``
         covers (``capsym.scene.gradient_bounds``): bounded for the neglected pairs, the
         unlisted tail and the series pairs; estimated for the exact pairs' radial part, the
-        three-body, post and host rests and the cluster solves (``explain()`` lists which)."""
+        three-body, post and host rests and the cluster solves (``explain()`` lists which).
+
+        Examples
+        --------
+        >>> from capsym.meniscus import Circle, Particle, quadrupole
+        >>> from capsym import scene
+        >>> s = scene.Scene([Particle(Circle((0, 0), 1e-5), quadrupole(1e-7)),
+        ...                  Particle(Circle((4e-5, 0), 1e-5), quadrupole(1e-7))])
+        >>> m = scene.compile(s, tol=1e-6, relative=True)
+        >>> bool(np.all(m.force_bound < 1e-6 * np.abs(m.forces()).max()))
+        True
+        """
         return self._force_bound * (self.unit / self.ell)
 
     @property
