@@ -161,10 +161,10 @@ class Model:
         Examples
         --------
         >>> from capsym.meniscus import Circle, Particle, quadrupole
-        >>> from capsym import scene
-        >>> s = scene.Scene([Particle(Circle((0, 0), 1e-5), quadrupole(1e-7)),
-        ...                  Particle(Circle((4e-5, 0), 1e-5), quadrupole(1e-7))])
-        >>> m = scene.compile(s, tol=1e-6, relative=True)
+        >>> from capsym.scene import Scene
+        >>> s = Scene([Particle(Circle((0, 0), 1e-5), quadrupole(1e-7)),
+        ...            Particle(Circle((4e-5, 0), 1e-5), quadrupole(1e-7))])
+        >>> m = compile(s, tol=1e-6, relative=True)
         >>> bool(np.all(m.force_bound < 1e-6 * np.abs(m.forces()).max()))
         True
         """

@@ -79,7 +79,36 @@ def _accumulate(n, i, j, r, qe, qa, dq, R, P, dR, dP):
 
 
 def neglected(n, i, j, r, a, qe, qa, dq):
-    """Bounds on each particle's force and torque from the neglected pairs (i, j) at r."""
+    """Bounds on each particle's force and torque from the neglected pairs (i, j) at r.
+
+    Parameters
+    ----------
+    n : int
+        Number of particles.
+    i, j : ndarray of int
+        The pairs' members.
+    r, a : ndarray
+        Centre distance and radius, in the scene's length unit; (1 - 0.1) r > 2 a (the
+        secant's far end must not overlap; neglected pairs are at r >= 4 a).
+    qe, qa, dq : ndarray (n,)
+        |Q - Q_host|, |Q| and |d Q_host / d(x, y)| per particle (lengths in the same unit).
+
+    Returns
+    -------
+    fb, tb : ndarray (n,)
+        Bounds on the force (gamma times length) and the torque (gamma times length^2).
+
+    Examples
+    --------
+    >>> from capsym import pair
+    >>> fb, tb = neglected(2, np.array([0]), np.array([1]), np.array([5.0]), np.ones(1),
+    ...                    np.full(2, 0.01), np.full(2, 0.01), np.zeros(2))
+    >>> f, _ = pair.force(5.0, a=1.0, h1=0.01, h2=0.01)
+    >>> bool(abs(f) <= fb[1] < 10 * abs(f))
+    True
+    """
+    if np.any((1 - _STEP) * np.asarray(r) <= 2 * np.asarray(a)):
+        raise ValueError(f"r: expected r > 2 a / {1 - _STEP:g} (the secant's far end overlaps)")
     if not len(r):
         return np.zeros(n), np.zeros(n)
     R, P, dR, dP = _slopes(r, a)
