@@ -317,3 +317,23 @@ def test_unlisted_tail_gradient_bound_covers_every_pair_beyond_the_radius():
         n, np.zeros(len(far), int), far, np.abs(z[far]), np.ones(len(far)), q, q, np.zeros(n)
     )
     assert fp[0] <= fb[0] and tp[0] <= tb[0], (fp[0], fb[0], tp[0], tb[0])
+
+
+@pytest.mark.parametrize("L", [2.0, 10.0])
+def test_post_forces_and_torques_within_bound(L):
+    """Around a post the estimated parts (host and post rests) dominate the force bound: it
+    holds against the solver with the post for one disk and a ring of five."""
+    iface = Micropost(Rm=5 * ELL, psi=0.2, Rring=250 * ELL)
+    post = {"host": PostHost(5.0, 0.2), "container": Circle((0, 0), 250.0)}
+    k = np.arange(5)
+    cases = [([(5 * L, 0.0)], [0.02], [0.3])]
+    if L == 2.0:
+        t = 2 * np.pi * k / 5
+        cases.append(([(15 * math.cos(u), 15 * math.sin(u)) for u in t], [0.02] * 5, list(t)))
+    for centres, hs, als in cases:
+        sol = _reference(centres, hs, als, **post)
+        m = compile(_scene(centres, hs, als, interface=iface), tol=1e-2, relative=True)
+        ef = np.hypot(*(m.forces() / (GAMMA * ELL) - sol.forces).T)
+        et = np.abs(m.torques() / (GAMMA * ELL**2) - sol.torques)
+        assert np.all(ef <= m.force_bound / (GAMMA * ELL) + math.sqrt(2) * sol.force_error)
+        assert np.all(et <= m.torque_bound / (GAMMA * ELL**2) + sol.force_error)
