@@ -153,7 +153,7 @@ class Model:
 
     @property
     def force_bound(self) -> np.ndarray:
-        """(N,) bounds on |F_k - F_k,true| (N), from the gradients of the terms ``error_bound``
+        """(N,) bounds on abs(F_k - F_k,true) (N), from the gradients of the terms ``error_bound``
         covers (``capsym.scene.gradient_bounds``): bounded for the neglected pairs, the
         unlisted tail and the series pairs; estimated for the exact pairs' radial part, the
         three-body, post and host rests and the cluster solves (``explain()`` lists which).
@@ -172,7 +172,7 @@ class Model:
 
     @property
     def torque_bound(self) -> np.ndarray:
-        """(N,) bounds on |T_k - T_k,true| (N m), as ``force_bound``."""
+        """(N,) bounds on abs(T_k - T_k,true) (N m), as ``force_bound``."""
         return self._torque_bound * self.unit
 
     def explain(self, as_dict: bool = False):

@@ -15,6 +15,10 @@ the kept pairs' series or exact-solution errors (the energy's error in P for the
 and torque parts; ``capsym.pair.force``'s error for the radial part, measured against the
 exact free force for the series, an a-posteriori estimate for the exact solution).
 
+For a particle outside the pair law (not a free circle with quadrupole data) the largest
+contact-line height stands for abs(Q), as in the energy's neglect bound, and its footprint's
+own turning is not covered: its torque bound from neglected pairs is an estimate.
+
 Estimated, not bounded: the three-body rest, the post's and the host's rests and the host
 modes (their energy bound times p / s with p = 12 and s the particle's nearest-neighbour
 centre distance, or its distance to the post, and times 6 for the torque), and the
