@@ -227,6 +227,113 @@ def test_unreachable_tolerance_says_what_is_achievable():
 def test_explain_lists_every_choice():
     m = compile(_scene([(0, 0), (3, 0), (40, 0)], [0.01, 0.01, 0.01], [0, 0, 0]), tol=1e-6, relative=True)
     text, data = m.explain(), m.explain(as_dict=True)
-    assert "budget" in text and "pairs" in text
+    assert "budget" in text and "pairs" in text and "force error bound" in text and "estimated" in text
+    assert data["force bound (N)"] == pytest.approx(m.force_bound.tolist())
+    assert len(data["torque bound (N m)"]) == 3
     assert sum(v["spent (J)"] for v in data["budget"].values()) == pytest.approx(data["error bound (J)"])
     assert data["error bound (J)"] <= data["tolerance (J)"]
+
+
+def test_random_close_scenes_forces_and_torques_within_bound():
+    """The same random close scenes: |F - F_solver| <= force_bound and |T - T_solver| <= torque_bound
+    for every particle (the reference's own a-posteriori error allowed), and a bound 10x smaller
+    fails in some case (the test can fail)."""
+    rng = np.random.default_rng(7)
+    worst_f = worst_t = 0.0
+    for _ in range(8):
+        n = int(rng.integers(3, 7))
+        centres = []
+        while len(centres) < n:
+            c = rng.uniform(-2.5 * n, 2.5 * n, 2)
+            if all(np.hypot(*(c - d)) > 2.4 for d in centres):
+                centres.append(c)
+        hs, als = rng.uniform(-0.01, 0.01, n), rng.uniform(0, np.pi, n)
+        sol = _reference(centres, hs, als)
+        ref = sol.force_error
+        for tol in (1e-2, 1e-4, 1e-7):
+            m = compile(_scene(centres, hs, als), tol=tol, relative=True)
+            ef = np.hypot(*(m.forces() / (GAMMA * ELL) - sol.forces).T)
+            et = np.abs(m.torques() / (GAMMA * ELL**2) - sol.torques)
+            fb, tb = m.force_bound / (GAMMA * ELL), m.torque_bound / (GAMMA * ELL**2)
+            assert np.all(ef <= fb + math.sqrt(2) * ref), (n, tol, ef, fb, m.pairs)
+            assert np.all(et <= tb + ref), (n, tol, et, tb, m.pairs)
+            worst_f = max(worst_f, float(np.max((ef - math.sqrt(2) * ref) / fb)))
+            worst_t = max(worst_t, float(np.max((et - ref) / tb)))
+    assert worst_f > 0.1 and worst_t > 0.1, (worst_f, worst_t)
+
+
+def test_neglected_pair_gradient_bound_holds_against_the_exact_pair():
+    """The secant bound of the neglected pairs' force and torque, against the exact pair's
+    radial force and its angular derivatives (central differences of the exact energy)."""
+    from capsym.scene import gradient_bounds
+
+    rng = np.random.default_rng(3)
+    worst = 0.0
+    for r in (4.0, 5.0, 8.0, 15.0, 40.0):
+        h1, h2 = rng.uniform(0.002, 0.01, 2)
+        a1, a2 = rng.uniform(0, np.pi, 2)
+
+        def energy(b1, b2, rr=r, h1=h1, h2=h2):
+            return pair.energy(rr, a=1.0, h1=h1, h2=h2, alpha1=b1, alpha2=b2, tol=1e-14)
+
+        d = 1e-4
+        fr, _ = pair.force(r, a=1.0, h1=h1, h2=h2, alpha1=a1, alpha2=a2, tol=1e-14)
+        dE1 = (energy(a1 + d, a2) - energy(a1 - d, a2)) / (2 * d)
+        dE2 = (energy(a1, a2 + d) - energy(a1, a2 - d)) / (2 * d)
+        force = math.hypot(fr, (dE1 + dE2) / r)  # the line turning by theta turns both alphas by -theta
+        one = np.array([r])
+        fb, tb = gradient_bounds.neglected(
+            2,
+            np.array([0]),
+            np.array([1]),
+            one,
+            np.ones(1),
+            np.array([h1, h2]),
+            np.array([h1, h2]),
+            np.zeros(2),
+        )
+        for k, torque in ((0, abs(dE1)), (1, abs(dE2))):
+            assert force <= fb[k] and torque <= tb[k], (r, force, fb, torque, tb)
+            worst = max(worst, force / fb[k], torque / tb[k])
+    assert worst > 0.1  # a bound 10x smaller fails
+
+
+def test_unlisted_tail_gradient_bound_covers_every_pair_beyond_the_radius():
+    """The tail's packing bound against the sum of each unlisted pair's own bound (a lattice)."""
+    from types import SimpleNamespace
+
+    from capsym.scene import gradient_bounds
+    from capsym.scene.compile import _packing
+
+    g = np.arange(-20, 21) * 2.5
+    z = (g[:, None] + 1j * g[None, :]).ravel()
+    z = z[np.abs(z) < 50]
+    n, rc = len(z), 10.0
+    prep = SimpleNamespace(z=z, a=np.ones(n), inner=np.ones(n))
+    q = np.full(n, 0.01)
+    fb, tb = gradient_bounds.tail(n, rc, 1.0, q, q, np.zeros(n), lambda p: _packing(prep, rc, p))
+    far = np.flatnonzero(np.abs(z) >= rc)
+    fp, tp = gradient_bounds.neglected(
+        n, np.zeros(len(far), int), far, np.abs(z[far]), np.ones(len(far)), q, q, np.zeros(n)
+    )
+    assert fp[0] <= fb[0] and tp[0] <= tb[0], (fp[0], fb[0], tp[0], tb[0])
+
+
+@pytest.mark.parametrize("L", [2.0, 10.0])
+def test_post_forces_and_torques_within_bound(L):
+    """Around a post the estimated parts (host and post rests) dominate the force bound: it
+    holds against the solver with the post for one disk and a ring of five."""
+    iface = Micropost(Rm=5 * ELL, psi=0.2, Rring=250 * ELL)
+    post = {"host": PostHost(5.0, 0.2), "container": Circle((0, 0), 250.0)}
+    k = np.arange(5)
+    cases = [([(5 * L, 0.0)], [0.02], [0.3])]
+    if L == 2.0:
+        t = 2 * np.pi * k / 5
+        cases.append(([(15 * math.cos(u), 15 * math.sin(u)) for u in t], [0.02] * 5, list(t)))
+    for centres, hs, als in cases:
+        sol = _reference(centres, hs, als, **post)
+        m = compile(_scene(centres, hs, als, interface=iface), tol=1e-2, relative=True)
+        ef = np.hypot(*(m.forces() / (GAMMA * ELL) - sol.forces).T)
+        et = np.abs(m.torques() / (GAMMA * ELL**2) - sol.torques)
+        assert np.all(ef <= m.force_bound / (GAMMA * ELL) + math.sqrt(2) * sol.force_error)
+        assert np.all(et <= m.torque_bound / (GAMMA * ELL**2) + sol.force_error)
