@@ -57,13 +57,6 @@ UNTIED = frozenset(
         "repulsion.pinned_energy",
         "repulsion.repulsive_range",
         "repulsion.normalisation",
-        "claims.chain_energy",
-        "claims.far_field_dissipation",
-        "claims.contact_dissipation",
-        "claims.bond_strength",
-        "claims.disk_dissipation",
-        "claims.sphere_dissipation",
-        "claims.cylinder_dissipation",
     }
 )
 

@@ -189,13 +189,22 @@ def chain_energy(d: Derivation):
     kappa = _kT(_E1 * _GAMMA_CHAIN * _R_CHAIN**3)  # k_B T m
     curvature = 1 / (100 * UM)
     ell = sp.Symbol("ell", positive=True)
-    d.premise(
+    bend = d.premise(
         sp.Symbol("E_{bend}"),
         sp.Symbol(r"\kappa") * sp.Symbol("C") ** 2 * ell / 2,
         rule="a chain of length ell bent to a uniform curvature C stores kappa C^2 ell / 2",
     )
     per_um = kappa * curvature**2 * UM / 2  # k_B T per um of chain
-    energies = sp.Matrix([per_um * ell1, per_um * ell2])
+    energies = d.step(
+        sp.Matrix(
+            [
+                sp.Subs(bend, (sp.Symbol(r"\kappa"), sp.Symbol("C"), ell), (kappa, curvature, length * UM))
+                for length in (ell1, ell2)
+            ]
+        ),
+        sp.Matrix([per_um * ell1, per_um * ell2]),
+        rule="kappa = e_1 gamma R^3 in k_B T m, C = (100 um)^-1 and the lengths ell_1, ell_2 in um",
+    )
     short = _implied(d, per_um * ell1, ell1, 10**3, rule="the chain length that stores 10^3 k_B T")
     long = _implied(d, per_um * ell2, ell2, 10**4, rule="and 10^4 k_B T")
     return d.result(
@@ -238,8 +247,12 @@ _A_CYL, _L_CYL = 5 * UM, 20 * UM
     "claims.far_field_dissipation", title="Energy dissipated by a pair of cylinders in the far field"
 )
 def far_field_dissipation(d: Derivation):
-    released = _pair_at(d, 2 * _L_CYL).subs({GAMMA: AIR_WATER, A: _A_CYL})
-    value = _kT(released)
+    pair = _pair_at(d, 2 * _L_CYL)
+    value = d.step(
+        sp.Subs(_kT(pair), (GAMMA, A), (AIR_WATER, _A_CYL)),
+        _kT(pair.subs({GAMMA: AIR_WATER, A: _A_CYL})),
+        rule="air-water, a = 5 um, in k_B T",
+    )
     target = sp.Rational(224, 100) * 10**5
     amplitude = _implied(
         d, value, h, target, rule="the quadrupole amplitude that releases the measured energy"
@@ -266,8 +279,12 @@ def far_field_dissipation(d: Derivation):
 
 @_experiments("claims.contact_dissipation", title="Energy dissipated by a pair of cylinders down to contact")
 def contact_dissipation(d: Derivation):
-    released = _pair_at(d, _L_CYL).subs({GAMMA: AIR_WATER, A: _A_CYL})
-    value = _kT(released)
+    pair = _pair_at(d, _L_CYL)
+    value = d.step(
+        sp.Subs(_kT(pair), (GAMMA, A), (AIR_WATER, _A_CYL)),
+        _kT(pair.subs({GAMMA: AIR_WATER, A: _A_CYL})),
+        rule="air-water, a = 5 um, in k_B T",
+    )
     amplitude = _implied(d, value, h, 10**7, rule="the amplitude the far-field law would need at contact")
     return d.result(
         sp.Symbol(r"\Delta E_{contact} / k_B T"),
@@ -289,9 +306,13 @@ def contact_dissipation(d: Derivation):
 
 @_near("claims.bond_strength", title="Capillary bond strengths of microscale particles")
 def bond_strength(d: Derivation):
-    released = _pair_at(d, 2 * A).subs(GAMMA, AIR_WATER)
-    weak, strong = (_kT(released.subs(h, x)) for x in (h_lo, h_hi))
-    energies = sp.Matrix([weak, strong])
+    pair = _pair_at(d, 2 * A)
+    weak, strong = (_kT(pair.subs({GAMMA: AIR_WATER, h: x})) for x in (h_lo, h_hi))
+    energies = d.step(
+        sp.Matrix([sp.Subs(_kT(pair), (GAMMA, h), (AIR_WATER, x)) for x in (h_lo, h_hi)]),
+        sp.Matrix([weak, strong]),
+        rule="air-water, in k_B T, for the weakest and the strongest particle",
+    )
     lo = _implied(d, weak, h_lo, 10**5, rule="the amplitude of a 10^5 k_B T bond")
     hi = _implied(d, strong, h_hi, 10**7, rule="and of a 10^7 k_B T bond")
     return d.result(
@@ -342,7 +363,7 @@ def disk_dissipation(d: Derivation):
     released, _ = _dissipated(d, Rm + 10 * A)
     value = _kT(released.subs({GAMMA: OIL_WATER, A: _A_DISK, h: 30 * NM}))
     d.step(sp.diff(value, Rm).subs(Rm, 10 * _A_DISK), 0, rule="over post radii it is largest at R_m = 10 a")
-    best = value.subs(Rm, 10 * _A_DISK)
+    best = d.step(sp.Subs(value, Rm, 10 * _A_DISK), value.subs(Rm, 10 * _A_DISK), rule="at R_m = 10 a")
     to_contact = _kT(_dissipated(d, Rm + A)[0].subs({GAMMA: OIL_WATER, A: _A_DISK, h: 30 * NM, Rm: _A_DISK}))
     return d.result(
         sp.Symbol(r"\max_{R_m} \Delta E / k_B T"),
@@ -365,9 +386,14 @@ def disk_dissipation(d: Derivation):
 
 def _implied_range(d: Derivation, released, lo_target, hi_target):
     lo_e, hi_e = (_kT(released.subs(h, x)) for x in (h_lo, h_hi))
+    energies = d.step(
+        sp.Matrix([sp.Subs(_kT(released), h, x) for x in (h_lo, h_hi)]),
+        sp.Matrix([lo_e, hi_e]),
+        rule="in k_B T, for the smallest and the largest amplitude",
+    )
     lo = _implied(d, lo_e, h_lo, lo_target, rule="the amplitude the smallest energy implies")
     hi = _implied(d, hi_e, h_hi, hi_target, rule="the amplitude the largest energy implies")
-    return sp.Matrix([lo_e, hi_e]), lo, hi
+    return energies, lo, hi
 
 
 _CURVED_PATH = (
@@ -404,7 +430,12 @@ def cylinder_dissipation(d: Derivation):
     from capsym.sections.micropost import Rm
 
     released, _ = _dissipated(d, Rm + 10 * A)
-    value = _kT(released.subs({GAMMA: OIL_WATER, A: _A_DISK, Rm: 10 * _A_DISK}))
+    scene = {GAMMA: OIL_WATER, A: _A_DISK, Rm: 10 * _A_DISK}
+    value = d.step(
+        sp.Subs(_kT(released), tuple(scene), tuple(scene.values())),
+        _kT(released.subs(scene)),
+        rule="hexadecane-water, a = 5 um, a post of radius 10 a, in k_B T",
+    )
     amplitude = _implied(d, value, h, 10**7, rule="the amplitude that releases 10^7 k_B T")
     contact = _dissipated(d, Rm + A)[0].subs({GAMMA: OIL_WATER, A: _A_DISK, Rm: _A_DISK})
     at_contact = _implied(
