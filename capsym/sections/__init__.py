@@ -53,9 +53,6 @@ UNTIED = frozenset(
         "greens.annulus_green",
         "greens.image_split",
         "greens.representation",
-        "repulsion.mode",
-        "repulsion.pinned_energy",
-        "repulsion.repulsive_range",
         "repulsion.normalisation",
     }
 )

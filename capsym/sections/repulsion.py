@@ -142,6 +142,14 @@ def mode(d: Derivation):
     )
     d.step(profile.subs(X, 0), Au, rule="u(0) = A: pinned on wall 1")
     d.step(profile.subs(X, D), Bu, rule="u(d) = B: pinned on wall 2")
+    c1, c2 = sp.symbols("c_1 c_2")
+    general = c1 * sp.exp(q * X) + c2 * sp.exp(-q * X)
+    ends = sp.solve([general.subs(X, 0) - Au, general.subs(X, D) - Bu], [c1, c2], dict=True)[0]
+    d.step(
+        sp.Subs(general, (c1, c2), (ends[c1], ends[c2])),
+        profile,
+        rule="it is the general solution c_1 e^{qx} + c_2 e^{-qx} with u(0) = A and u(d) = B",
+    )
     return d.result(
         u(X),
         profile,
@@ -546,9 +554,14 @@ def pinned_energy(d: Derivation):
         by=Check.SERIES,
         order=(eps, 4),
     )
+    energy = d.step(
+        sp.Add(GAMMA * S_LV + g_SL * A_SL + g_SV * A_SV, -(g_SL * A_SL + g_SV * A_SV), evaluate=False),
+        GAMMA * S_LV,
+        rule="less the constant wetting energies, the energy is gamma S_LV",
+    )
     return d.result(
         E,
-        GAMMA * S_LV,
+        energy,
         symbols=(*described(among=GAMMA), Symbol(S_LV, "area of the liquid-vapour interface", "m^2")),
         conditions=(
             "pinned contact lines",
@@ -629,6 +642,12 @@ def repulsive_range(d: Derivation):
         0,
         rule="F vanishes where cosh(q d) = (A_1^2 + A_2^2) / (2 A_1 A_2 cos phi), which is >= 1 when A_1 A_2 cos phi > 0: "
         "repulsion inside, attraction outside; for A_1 A_2 cos phi <= 0 the walls repel at every separation",
+    )
+    d.solve(
+        sp.Eq(S - 2 * A1 * A2 * sp.cos(phi) * sp.cosh(sp.Symbol("q d_*")), 0),
+        sp.Symbol("q d_*"),
+        rule="the root on the positive branch of arccosh: the numerator of F vanishes there",
+        solution=root,
     )
     d.step(root.subs({A2: A1, phi: 0}), 0, rule="identical lines in phase: no repulsive range")
     ratio_r = sp.Symbol("rho", positive=True)
