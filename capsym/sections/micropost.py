@@ -107,6 +107,11 @@ def bessel_host(d: Derivation):
         rule="its value from x -> 0: the Wronskian is -1/x, never zero, so I0 and K0 are independent and "
         "this is the general axisymmetric solution",
     )
+    field = d.step(
+        sp.Subs(A_I * sp.besseli(0, x) + B_K * sp.besselk(0, x), x, L / lc) - dp / drho_g,
+        field,
+        rule="in the radius: x = L / l_c",
+    )
     return d.result(
         h_host,
         field,
@@ -155,7 +160,13 @@ def pinning(d: Derivation):
         order=(eps, 2),
     )
     lhs = sp.Matrix([A_I, B_K, dp / drho_g])
-    value = sp.Matrix([solution[A_I], solution[B_K], solution[dp] / drho_g])
+    system, data = sp.linear_eq_to_matrix([c.lhs - c.rhs for c in _conditions(field)], [A_I, B_K, dp])
+    cramer = system.adjugate() * data / system.det()
+    value = d.step(
+        sp.Matrix([cramer[0], cramer[1], cramer[2] / drho_g]),
+        sp.Matrix([solution[A_I], solution[B_K], solution[dp] / drho_g]),
+        rule="the three conditions are linear in A, B and dp: Cramer's rule gives the same constants",
+    )
     return d.result(
         lhs,
         value,
@@ -512,7 +523,11 @@ def trajectory_pinned(d: Derivation):
         by=Check.INTEGRAL,
         where=(L**2 > l2, L_0**2 > l2),
     )
-    value = elapsed.subs({l2: stall2, b: paper_b})
+    value = d.step(
+        sp.Subs(elapsed, (l2, b), (stall2, paper_b)),
+        elapsed.subs({l2: stall2, b: paper_b}),
+        rule="with L_*^2 = a^2 R_m tan psi / (2 h_p) and b = B",
+    )
     d.step(
         sp.limit(elapsed, l2, 0),
         (L_0**4 - L**4) / (8 * b),
