@@ -46,7 +46,6 @@ UNTIED = frozenset(
         "asymptotics.outer_about_particle",
         "asymptotics.overlap_orders",
         "electrostatics.energy_terms",
-        "experiments.pair_approach",
         "greens.annulus_green",
         "greens.image_split",
         "greens.representation",

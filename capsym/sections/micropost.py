@@ -584,7 +584,12 @@ def pair_approach(d: Derivation):
         rule="integrate r_12^5 dr_12 = -K dt from t to contact t_c (where the law reaches r_12 = 0)",
         by=Check.INTEGRAL,
     )
-    value = (6 * k * (t_c - t)) ** sp.Rational(1, 6)
+    value = d.solve(
+        sp.Eq(r12**6 / 6, k * (t_c - t)),
+        r12,
+        rule="r_12^6 / 6 = K (t_c - t), solved for the real positive root",
+        solution=(6 * k * (t_c - t)) ** sp.Rational(1, 6),
+    )
     d.step(sp.diff(value, t), rate.subs(r12, value), rule="it solves dr_12/dt = -K / r_12^5")
     return d.result(
         r12,
