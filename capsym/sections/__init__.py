@@ -31,8 +31,6 @@ OWN = frozenset({"meniscus"})
 #: check, and a listed result that becomes tied must leave the list
 UNTIED = frozenset(
     {
-        "planar.trapping_energy",
-        "planar.multipoles",
         "elongated.laplacian",
         "elongated.far_field",
         "elongated.pair_energy",

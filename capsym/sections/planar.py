@@ -324,6 +324,12 @@ def trapping_energy(d: Derivation):
         result.subs(sp.cos(theta0), -s),
         rule="cos theta_0 = -s <= 0: from the vapour",
     )
+    result = d.step(
+        sp.Piecewise((liquid, sp.cos(theta0) >= 0), (vapour, True)),
+        result,
+        rule="the two cases in one: from the phase that wets the sphere better (|cos theta_0| on either branch)",
+        by=Check.NUMERIC,
+    )
     return d.result(
         dE,
         result,
@@ -368,7 +374,14 @@ def multipoles(d: Derivation):
     am, bm, cm, dm = (sp.IndexedBase(x, real=True) for x in "abcd")
     mode = (am[m] * R**m + bm[m] * R**-m) * sp.cos(m * PHI) + (cm[m] * R**m + dm[m] * R**-m) * sp.sin(m * PHI)
     d.step(laplacian_polar(mode, evaluate=False), 0, rule="each term of the expansion is harmonic")
-    h = a0 + b0 * sp.log(R) + sp.Sum(mode, (m, 1, sp.oo))
+    h = d.step(
+        a0
+        + b0 * sp.log(R)
+        + sp.Sum((am[m] * R**m + bm[m] * R**-m) * sp.cos(m * PHI), (m, 1, sp.oo))
+        + sp.Sum((cm[m] * R**m + dm[m] * R**-m) * sp.sin(m * PHI), (m, 1, sp.oo)),
+        a0 + b0 * sp.log(R) + sp.Sum(mode, (m, 1, sp.oo)),
+        rule="the cosine and sine series gathered into one sum over m",
+    )
     d.step(
         laplacian_polar(h, evaluate=False),
         0,
