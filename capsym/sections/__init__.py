@@ -33,10 +33,6 @@ UNTIED = frozenset(
     {
         "elongated.laplacian",
         "elongated.far_field",
-        "elongated.pair_energy",
-        "elongated.torque",
-        "elongated.mirror_torque",
-        "elongated.approach",
         "curved.fixed_volume_energy",
         "bipolar.fourier",
         "bipolar.boundary_data",

@@ -699,7 +699,9 @@ def pair_energy(d: Derivation):
         second.subs(alpha2, beta - alpha1),
         rule="collect the pinning terms: they depend on beta = alpha_1 + alpha_2 alone, through cos 4 beta",
     )
-    energy = cross + second
+    energy = d.step(
+        cross + pins, cross + second, rule="the first-order energy and the two pinning terms, collected"
+    )
     e = sp.Symbol("e", positive=True)
     d.step(
         sp.expand((energy.subs(b, A) - _cross_closed().subs(b, A)) / (sp.pi * GAMMA)).subs(r12, A / e),
@@ -718,7 +720,7 @@ def pair_energy(d: Derivation):
 @_pairs("elongated.torque", title="Torque on particle 1 of an elliptic-quadrupole pair")
 def torque(d: Derivation):
     energy = d.use("elongated.pair_energy").rhs
-    value = -sp.diff(energy, alpha1)
+    value = d.step(-sp.Derivative(energy, alpha1), -sp.diff(energy, alpha1), rule="tau_1 = -dE/dalpha_1")
     leading = (
         -24
         * sp.pi
@@ -770,6 +772,7 @@ def mirror_torque(d: Derivation):
         by=Check.SERIES,
         order=(t12, 8),
     )
+    lead = d.step(sp.Subs(lead.subs(r12, 1 / t12), t12, 1 / r12), lead, rule="back to t = 1 / r_12")
     E = d.use("elongated.pair_energy").rhs.subs(mirror)
     d.step(
         sp.series(E.subs(r12, 1 / t12), t12, 0, 7).removeO().subs(t12, 1 / r12),
@@ -858,7 +861,11 @@ def approach(d: Derivation):
         rule="tip to tip (alpha_1 = alpha_2 = 0): K_4 = 12 pi gamma q_1^2 H_1 H_2/H^2, K_6 = 40 pi gamma q_1 q_2 ...: "
         "lambda = 5 (a^2 - b^2) = 5 c^2",
     )
-    value = (6 * k * tau) ** sp.Rational(1, 6) + value_lam / (4 * (6 * k * tau) ** sp.Rational(1, 6))
+    value = d.step(
+        sp.Subs(trial, (eps, lam), (1, value_lam)),
+        (6 * k * tau) ** sp.Rational(1, 6) + value_lam / (4 * (6 * k * tau) ** sp.Rational(1, 6)),
+        rule="to first order in lambda, with lambda = 5 c^2 for the aligned pair",
+    )
     return d.result(
         r12,
         value,
