@@ -33,11 +33,10 @@ UNTIED = frozenset(
     {
         "elongated.laplacian",
         "elongated.far_field",
-        "curved.fixed_volume_energy",
         "bipolar.fourier",
+        "asymptotics.outer_about_particle",
         "bipolar.boundary_data",
         "bipolar.mean_heights",
-        "asymptotics.outer_about_particle",
         "asymptotics.overlap_orders",
         "electrostatics.energy_terms",
         "greens.annulus_green",

@@ -535,7 +535,11 @@ def fixed_volume_energy(d: Derivation):
         4 * GAMMA * (V_d - sp.pi * H0 * A**4 / 4) ** 2 / (sp.pi * (outer**4 - A**4)),
         rule="the cost of spreading the volume the particle adds, V_d - pi a^4 H_0 / 4, over the pinned interface",
     )
-    energy = value + least.subs(ell, sp.log(R_out / A))
+    energy = d.step(
+        value + sp.Subs(least, ell, sp.log(R_out / A)),
+        value + least.subs(ell, sp.log(R_out / A)),
+        rule="the fixed-pressure energy plus D at its least, with ell = ln(R/a)",
+    )
     d.step(
         sp.Limit(energy, R_out, sp.oo),
         value,
