@@ -34,7 +34,6 @@ UNTIED = frozenset(
         "elongated.laplacian",
         "elongated.far_field",
         "bipolar.fourier",
-        "asymptotics.outer_about_particle",
         "bipolar.boundary_data",
         "bipolar.mean_heights",
         "asymptotics.overlap_orders",

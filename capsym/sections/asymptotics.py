@@ -339,7 +339,11 @@ def outer_about_particle(d: Derivation):
     height = d.premise(
         Z0, d.use("asymptotics.host").rhs.subs(L, L0), rule="Z_0: the host's height at the particle's centre"
     )
-    shifted = micropost_host(sp.sqrt((_x + L0) ** 2 + _y**2)) / Rc - Z0 / Rc
+    shifted = d.step(
+        sp.Subs(micropost_host(L) / Rc, L, sp.sqrt((_x + L0) ** 2 + _y**2)) - Z0 / Rc,
+        micropost_host(sp.sqrt((_x + L0) ** 2 + _y**2)) / Rc - Z0 / Rc,
+        rule="the host in the particle's coordinates, L = sqrt((L_0 + x)^2 + y^2), over R_c, less Z_0 / R_c",
+    )
     d.step(
         (shifted * Rc).subs({_x: 0, _y: 0, Z0: height}),
         0,
