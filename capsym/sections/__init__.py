@@ -37,7 +37,6 @@ UNTIED = frozenset(
         "bipolar.boundary_data",
         "bipolar.mean_heights",
         "asymptotics.overlap_orders",
-        "electrostatics.energy_terms",
         "greens.annulus_green",
         "greens.image_split",
         "greens.representation",

@@ -663,7 +663,7 @@ def energy_terms(d: Derivation):
         rule="the decaying part's own contour integral on r = R, which eq. energy-1 drops as R -> infinity",
         by=Check.INTEGRAL,
     )
-    terms = sp.Matrix(
+    gathered = sp.Matrix(
         [
             eps0 * own_R,
             eps0 * cross_R,
@@ -673,7 +673,12 @@ def energy_terms(d: Derivation):
             eps0 * inside / 2,
             -eps0 * tail / 2,
         ]
-    ).applyfunc(sp.expand)
+    )
+    terms = d.step(
+        gathered,
+        gathered.applyfunc(sp.expand),
+        rule="each term is epsilon_0 times a checked integral (on a < r < R, the contour, or a result used), expanded",
+    )
     d.step(
         sum(terms),
         d.use("electrostatics.charged_energy_green").rhs,
