@@ -34,8 +34,6 @@ UNTIED = frozenset(
         "elongated.laplacian",
         "elongated.far_field",
         "bipolar.fourier",
-        "bipolar.boundary_data",
-        "bipolar.mean_heights",
         "asymptotics.overlap_orders",
         "greens.annulus_green",
         "greens.image_split",

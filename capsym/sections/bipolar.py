@@ -323,7 +323,11 @@ def boundary_data(d: Derivation):
         2 * h2 * A**3 / r12**3 * sp.cos(phi1 + 2 * alpha2),
         rule="the neighbour's tilt term (reflections.far_field) on the contact line r_1 = a",
     )
-    data = h1 * sp.cos(2 * (phi1 - alpha1)) + slope
+    data = d.step(
+        h1 * sp.cos(2 * (phi1 - alpha1)) + tilt.subs(reflections.r1, A),
+        h1 * sp.cos(2 * (phi1 - alpha1)) + slope,
+        rule="its own quadrupole plus the neighbour's tilt on r_1 = a",
+    )
     printed = h1 * sp.cos(2 * (phi1 - alpha1)) - 2 * h2 * A**3 / r12**3 * (
         sp.cos(2 * alpha2) - sp.sin(2 * alpha2)
     ) * sp.cos(phi1)
@@ -373,7 +377,16 @@ def mean_heights(d: Derivation):
         rule="the u-mean of cos 2(phi_1 - alpha_1) is Re(e^{-2 i alpha_1} q^2); of cos phi_1, q; of cos phi_2, -q",
     )
     dipole = 2 * A**3 / r12**3
-    derived = h1 * mean_quadrupole1 - dipole * h2 * (sp.cos(2 * alpha2) - sp.sin(2 * alpha2)) * mean_cos_phi1
+    means = sp.symbols(r"\langle{}q\rangle \langle{}c\rangle", real=True)
+    derived = d.step(
+        sp.Subs(
+            h1 * means[0] - dipole * h2 * (sp.cos(2 * alpha2) - sp.sin(2 * alpha2)) * means[1],
+            means,
+            (mean_quadrupole1, mean_cos_phi1),
+        ),
+        h1 * mean_quadrupole1 - dipole * h2 * (sp.cos(2 * alpha2) - sp.sin(2 * alpha2)) * mean_cos_phi1,
+        rule="the derived data (bipolar.boundary_data) with those u-means of cos 2(phi_1 - alpha_1) and cos phi_1",
+    )
     printed = h1 * mean_quadrupole1 + dipole * h1 * (sp.cos(2 * alpha1) - sp.sin(2 * alpha1)) * mean_cos_phi2
     return d.result(
         sp.Symbol("I_0"),
