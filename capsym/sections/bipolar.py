@@ -324,7 +324,7 @@ def boundary_data(d: Derivation):
         rule="the neighbour's tilt term (reflections.far_field) on the contact line r_1 = a",
     )
     data = d.step(
-        h1 * sp.cos(2 * (phi1 - alpha1)) + tilt.subs(reflections.r1, A),
+        h1 * sp.cos(2 * (phi1 - alpha1)) + sp.Subs(tilt, reflections.r1, A),
         h1 * sp.cos(2 * (phi1 - alpha1)) + slope,
         rule="its own quadrupole plus the neighbour's tilt on r_1 = a",
     )
