@@ -1,6 +1,9 @@
 """Scenes: the file format, its checks, and the compiled model against the meniscus solver."""
 
+import functools
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,6 +12,9 @@ from capsym import pair
 from capsym.meniscus import Circle, Ellipse, Particle, Saddle, elliptic_quadrupole, quadrupole, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.scene import Curved, Micropost, Scene, SceneError, compile
+
+sys.path.insert(0, str(Path(__file__).parent))  # the shared cases live beside the tests
+from scene_cases import random_centres
 
 ELL = 1e-5  # m: the particles' radius; the references are solved in units of it
 GAMMA = 0.072
@@ -177,23 +183,27 @@ def test_ring_on_post_within_bound():
         )
 
 
-def test_random_close_scenes_within_bound():
-    """3 to 6 particles a few radii apart: the compiled error never exceeds error_bound."""
+@functools.cache
+def _close_scenes():
+    """8 random scenes of 3 to 6 disks a few radii apart, each with its solver reference."""
     rng = np.random.default_rng(7)
-    methods = set()
+    scenes = []
     for _ in range(8):
         n = int(rng.integers(3, 7))
-        centres = []
-        while len(centres) < n:
-            c = rng.uniform(-2.5 * n, 2.5 * n, 2)
-            if all(np.hypot(*(c - d)) > 2.4 for d in centres):
-                centres.append(c)
+        centres = random_centres(rng, n, 2.5 * n, 2.4)
         hs, als = rng.uniform(-0.01, 0.01, n), rng.uniform(0, np.pi, n)
-        sol = _reference(centres, hs, als)
+        scenes.append((centres, hs, als, _reference(centres, hs, als)))
+    return scenes
+
+
+def test_random_close_scenes_within_bound():
+    """3 to 6 particles a few radii apart: the compiled error never exceeds error_bound."""
+    methods = set()
+    for centres, hs, als, sol in _close_scenes():
         for tol in (1e-2, 1e-4, 1e-7):
             m = compile(_scene(centres, hs, als), tol=tol, relative=True)
             err = abs(m.energy() / (GAMMA * ELL**2) - sol.energy)
-            assert err <= m.error_bound / (GAMMA * ELL**2), (n, tol, m.pairs)
+            assert err <= m.error_bound / (GAMMA * ELL**2), (len(centres), tol, m.pairs)
             methods |= {
                 k for k, v in m.pairs.items() if isinstance(v, int) and v and k not in ("enumerated",)
             }
@@ -238,25 +248,16 @@ def test_random_close_scenes_forces_and_torques_within_bound():
     """The same random close scenes: |F - F_solver| <= force_bound and |T - T_solver| <= torque_bound
     for every particle (the reference's own a-posteriori error allowed), and a bound 10x smaller
     fails in some case (the test can fail)."""
-    rng = np.random.default_rng(7)
     worst_f = worst_t = 0.0
-    for _ in range(8):
-        n = int(rng.integers(3, 7))
-        centres = []
-        while len(centres) < n:
-            c = rng.uniform(-2.5 * n, 2.5 * n, 2)
-            if all(np.hypot(*(c - d)) > 2.4 for d in centres):
-                centres.append(c)
-        hs, als = rng.uniform(-0.01, 0.01, n), rng.uniform(0, np.pi, n)
-        sol = _reference(centres, hs, als)
+    for centres, hs, als, sol in _close_scenes():
         ref = sol.force_error
         for tol in (1e-2, 1e-4, 1e-7):
             m = compile(_scene(centres, hs, als), tol=tol, relative=True)
             ef = np.hypot(*(m.forces() / (GAMMA * ELL) - sol.forces).T)
             et = np.abs(m.torques() / (GAMMA * ELL**2) - sol.torques)
             fb, tb = m.force_bound / (GAMMA * ELL), m.torque_bound / (GAMMA * ELL**2)
-            assert np.all(ef <= fb + math.sqrt(2) * ref), (n, tol, ef, fb, m.pairs)
-            assert np.all(et <= tb + ref), (n, tol, et, tb, m.pairs)
+            assert np.all(ef <= fb + math.sqrt(2) * ref), (len(centres), tol, ef, fb, m.pairs)
+            assert np.all(et <= tb + ref), (len(centres), tol, et, tb, m.pairs)
             worst_f = max(worst_f, float(np.max((ef - math.sqrt(2) * ref) / fb)))
             worst_t = max(worst_t, float(np.max((et - ref) / tb)))
     assert worst_f > 0.1 and worst_t > 0.1, (worst_f, worst_t)

@@ -1,6 +1,8 @@
 """The three-body term of free quadrupoles and the bound on the rest, against the meniscus solver."""
 
 import itertools
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -8,6 +10,9 @@ import pytest
 from capsym.meniscus import Circle, Particle, quadrupole, solve
 from capsym.scene import Scene, compile
 from capsym.scene import three_body as tb
+
+sys.path.insert(0, str(Path(__file__).parent))  # the shared cases live beside the tests
+from scene_cases import random_centres
 
 ELL, GAMMA = 1e-5, 0.072
 
@@ -74,11 +79,7 @@ def test_random_spread_scenes_within_the_computed_three_body_bound():
     seen = 0
     for _ in range(6):
         n = int(rng.integers(3, 7))
-        centres = []
-        while len(centres) < n:
-            c = rng.uniform(-2.2 * n, 2.2 * n, 2)
-            if all(np.hypot(*(c - d)) > 3.2 for d in centres):
-                centres.append(c)
+        centres = random_centres(rng, n, 2.2 * n, 3.2)
         hs, als = rng.uniform(-0.02, 0.02, n), rng.uniform(0, np.pi, n)
         ref = solve(
             [
