@@ -324,12 +324,6 @@ def trapping_energy(d: Derivation):
         result.subs(sp.cos(theta0), -s),
         rule="cos theta_0 = -s <= 0: from the vapour",
     )
-    result = d.step(
-        sp.Piecewise((liquid, sp.cos(theta0) >= 0), (vapour, True)),
-        result,
-        rule="the two cases in one: from the phase that wets the sphere better (|cos theta_0| on either branch)",
-        by=Check.NUMERIC,
-    )
     return d.result(
         dE,
         result,
