@@ -300,24 +300,36 @@ def test_neglected_pair_gradient_bound_holds_against_the_exact_pair():
 
 
 def test_unlisted_tail_gradient_bound_covers_every_pair_beyond_the_radius():
-    """The tail's packing bound against the sum of each unlisted pair's own bound (a lattice)."""
+    """The tail's bound (cell sums of where the centres are) against the force and torque
+    that every pair beyond the radius exerts on the lattice's centre, summed by magnitude
+    (the pair law's series to (a/r)^26 with its slopes, r >= 10 a)."""
     from types import SimpleNamespace
 
     from capsym.scene import gradient_bounds
-    from capsym.scene.compile import _packing
+    from capsym.scene.compile import _far_RP, _far_slopes, _packing
 
     g = np.arange(-20, 21) * 2.5
     z = (g[:, None] + 1j * g[None, :]).ravel()
     z = z[np.abs(z) < 50]
     n, rc = len(z), 10.0
-    prep = SimpleNamespace(z=z, a=np.ones(n), inner=np.ones(n))
-    q = np.full(n, 0.01)
+    prep = SimpleNamespace(z=z, a=np.ones(n), inner=np.ones(n), sums={})
+    rng = np.random.default_rng(5)
+    Q = 0.01 * np.exp(1j * rng.uniform(0, np.pi, n))
+    q = np.abs(Q)
     fb, tb = gradient_bounds.tail(n, rc, 1.0, q, q, np.zeros(n), lambda p: _packing(prep, rc, p))
-    far = np.flatnonzero(np.abs(z) >= rc)
-    fp, tp = gradient_bounds.neglected(
-        n, np.zeros(len(far), int), far, np.abs(z[far]), np.ones(len(far)), q, q, np.zeros(n)
-    )
-    assert fp[0] <= fb[0] and tp[0] <= tb[0], (fp[0], fb[0], tp[0], tb[0])
+    c = int(np.argmin(np.abs(z)))  # the centre, where the tail is largest
+    far = np.flatnonzero(np.abs(z - z[c]) > rc)
+    d = z[far] - z[c]
+    r, u = np.abs(d), d / np.abs(d)
+    _, P, _, _ = _far_RP(r, np.ones_like(r), 26)
+    dR, dP, _, _ = _far_slopes(r, np.ones_like(r), 26)
+    mix = Q[c] * Q[far] * u**4
+    dE_dr = (q[c] ** 2 + q[far] ** 2) * dR + mix.real * dP
+    dE_dth = (4j * mix).real * P
+    force = np.sum(np.abs(dE_dr * u + 1j * u * dE_dth / r))
+    torque = np.sum(np.abs((-2j * mix).real * P))
+    assert force <= fb[c] and torque <= tb[c], (force, fb[c], torque, tb[c])
+    assert force > fb[c] / 10 and torque > tb[c] / 10  # measured 0.43 and 0.66: a 10x looser bound fails
 
 
 @pytest.mark.parametrize("L", [2.0, 10.0])

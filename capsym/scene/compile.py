@@ -63,7 +63,7 @@ from capsym import pair as pairs
 from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.meniscus.heights import Constant, Undulation, _Sum
-from capsym.scene import gradient_bounds, host_modes, post_reflection, three_body
+from capsym.scene import gradient_bounds, host_modes, post_reflection, tail_sums, three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
 __all__ = ["Model", "StalePlan", "compile"]
@@ -82,6 +82,8 @@ _MAX_CLUSTER = 40
 _MAX_TRIPLES = 2_000_000
 #: scenes up to this many particles enumerate every pair
 _ALL_PAIRS = 64
+#: the powers of the tail sums the bounds use (``_packing``)
+_POWERS = (4, 5, 8, 9)
 
 
 def _quadrupole(p: Particle):
@@ -195,6 +197,7 @@ class _Prep:
     inner: np.ndarray  # a disk radius each footprint holds (packing bound)
     Qhost: np.ndarray
     dQhost: np.ndarray  # (N, 2): d Qhost / dx, dy
+    sums: dict = field(default_factory=dict)  # rc -> {p: tail_sums.beyond}
 
 
 def _host_quadrupole(z, a, interface, ell, lc_log):
@@ -382,11 +385,45 @@ def _tail(prep: _Prep, rc: float) -> float:
 
 
 def _packing(prep, rc, p):
-    """sum_j r_j^-p over centres beyond rc, bounded by their packing (see ``_tail``)."""
+    """sum_j r_j^-p over centres beyond rc, for every particle: the least of the densest
+    packing's bound (see ``_tail``), every particle at rc, and the cell sums of where the
+    centres are (``capsym.scene.tail_sums``; computed once per rc for the powers used)."""
     amax, inner = prep.a.max(), prep.inner.min()
     u = rc - 2 * amax
     dense = 2 / inner**2 * (u ** (2 - p) / (p - 2) + amax * u ** (1 - p) / (p - 1))
-    return min(dense, len(prep.z) / rc**p)  # or: at most every particle, each beyond rc
+    if rc not in prep.sums:
+        prep.sums[rc] = tail_sums.beyond(prep.z, rc, _POWERS)
+    cells = prep.sums[rc].get(float(p), math.inf)
+    return min(dense, len(prep.z) / rc**p, cells)
+
+
+def _far_slopes(r, a, order):
+    """dR/dr, dP/dr of the far-field series to (a/r)^order, and bounds on their truncation.
+
+    R = sum_k s_k x^k, P = sum_k p_k x^k, x = (a/r)^2, so dF/dr = -(2/r) sum_k k c_k x^k.  Each
+    series is one-signed, and so is the neglected part of its slope: it is bounded as
+    ``bipolar.far_field`` bounds the energy's, by twice its first term within the derived
+    order, or beyond it by the geometric tail with ratio 4 x (the growth of the coefficients),
+    here of k c_k x^k: sum_{k >= K} k t_K (4x)^(k - K) = t_K [K / (1 - 4x) + 4x / (1 - 4x)^2]."""
+    self_part, pair_part = bipolar._far_coefficients()
+    keep = order // 2 + 1
+    x = (a / r) ** 2
+    out = []
+    for c in (self_part, pair_part):
+        slope = 0 * x
+        for k in range(keep - 1, 0, -1):
+            slope = slope * x + k * c[k]
+        slope = -(2 / r) * slope * x
+        nxt = next((k for k in range(keep, len(c)) if c[k]), None)
+        if nxt is not None:
+            err = 2 * (2 / r) * nxt * abs(c[nxt]) * x**nxt
+        else:
+            K, y = len(c), 4 * x
+            tK = abs(c[-1]) * x ** (K - 1) * y  # the first term beyond the derived ones
+            err = 2 * (2 / r) * tK * (K / (1 - y) + y / (1 - y) ** 2)
+        out += [slope, err]
+    dR, eR, dP, eP = out
+    return dR, dP, eR, eP
 
 
 def _pair_values(method, order, r, a, q1, q2, theta):
@@ -395,18 +432,18 @@ def _pair_values(method, order, r, a, q1, q2, theta):
     one, zero = np.ones_like(r), np.zeros_like(r)
     if method == "series":
         R, P, eR, eP = _far_RP(r, a, order)
-        kw = {"method": "reflections", "order": order}
+        dR, dP, edR, edP = _far_slopes(r, a, order)
+        eFR, eFS = edR, edP + 2 * edR  # the symmetric pair's force is -(P' + 2 R')
     else:
         R, eR = pairs.energy(r, a=a, h1=one, h2=zero, error=True)
         S, eS = pairs.energy(r, a=a, h1=one, h2=one, error=True)
         P, eP = S - 2 * R, eS + 2 * eR
-        kw = {}
-    with warnings.catch_warnings():
-        # capsym.bipolar stores the complex step's error estimates in a real array (harmless)
-        warnings.simplefilter("ignore", np.exceptions.ComplexWarning)
-        fR, eFR = pairs.force(r, a=a, h1=one, h2=zero, **kw)
-        fS, eFS = pairs.force(r, a=a, h1=one, h2=one, **kw)
-    dR, dP = -fR, -(fS - 2 * fR)
+        with warnings.catch_warnings():
+            # capsym.bipolar stores the complex step's error estimates in a real array (harmless)
+            warnings.simplefilter("ignore", np.exceptions.ComplexWarning)
+            fR, eFR = pairs.force(r, a=a, h1=one, h2=zero)
+            fS, eFS = pairs.force(r, a=a, h1=one, h2=one)
+        dR, dP = -fR, -(fS - 2 * fR)
     e4 = np.exp(4j * theta)
     mix = q1 * q2 * e4
     E = (np.abs(q1) ** 2 + np.abs(q2) ** 2) * R + mix.real * P
@@ -665,10 +702,16 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     if plan is not None:
         rc, span = plan["rc"], plan["span"]
     else:
-        while rc < span and (
-            _tail(prep, rc) > share["neglected"] / 2 or three_tail(rc) > share["three-body"] / 4
-        ):
-            rc *= 1.5
+        # the least rc of the ladder rc0 1.5^k whose tails fit, searched from the top down: the
+        # cell sums cost least at large rc, and the search stops at the first that does not fit
+        ladder = [rc]
+        while ladder[-1] < span:
+            ladder.append(ladder[-1] * 1.5)
+        rc = ladder[-1]
+        for trial in reversed(ladder[:-1]):
+            if _tail(prep, trial) > share["neglected"] / 2 or three_tail(trial) > share["three-body"] / 4:
+                break
+            rc = trial
     tail = 0.0 if rc >= span else _tail(prep, rc)
     if plan is not None:
         ij = plan["ij"]
@@ -683,13 +726,18 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     r, theta = np.abs(d), np.angle(d)
     a_pair = np.maximum(prep.a[i_idx], prep.a[j_idx])
     law = prep.ok[i_idx] & prep.ok[j_idx] & np.isclose(prep.a[i_idx], prep.a[j_idx], rtol=1e-12)
-    bound = _neglect_bound(r, a_pair, qe[i_idx], qe[j_idx])
     far = r >= _NEGLECT_MIN * a_pair
     if plan is not None:
         neglected = plan["neglected"]
         if np.any(neglected & ~far):
             raise StalePlan("a neglected pair came closer than its bound holds")
-    else:
+    # the neglect bound where it is used: the far pairs (the neglected ones with a plan)
+    candidates = neglected if plan is not None else far
+    bound = np.full(len(r), np.inf)
+    bound[candidates] = _neglect_bound(
+        r[candidates], a_pair[candidates], qe[i_idx[candidates]], qe[j_idx[candidates]]
+    )
+    if plan is None:
         # neglect the smallest bounds first until half the neglect share is used
         order = np.argsort(np.where(far, bound, np.inf))
         cum = np.cumsum(bound[order])
@@ -714,6 +762,22 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     must = ~neglected & ~law
     g_tail = 0.0 if rc >= span else float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
     groups, chosen = [], None
+    # the hop gains between the particles (and the post), built once for every bound that uses them
+    graphs = {}
+
+    def pair_graph(with_post):
+        if with_post not in graphs:
+            if with_post:
+                c = complex(*iface.centre) / ell
+                graphs[True] = post_reflection.graph(
+                    prep.a, i_idx, j_idx, r, np.abs(prep.z - c), iface.Rm / ell, iface.Rring / ell
+                )
+            elif isinstance(iface, Micropost) and pair_graph(True) is not False:
+                graphs[False] = pair_graph(True)  # its particle block
+            else:
+                graphs[False] = post_reflection.graph(prep.a, i_idx, j_idx, r)
+        return graphs[with_post]
+
     # free circles of one kind far enough apart: the three-body term computed, the rest bounded
     three = None
     if plan is not None:
@@ -723,7 +787,14 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         if plan["three"] is not None:
             tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
             rest = three_body.rest_bound(
-                prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=min(prep.a.max() / rc, 0.25)
+                prep.a,
+                qe,
+                i_idx,
+                j_idx,
+                r,
+                tail_row,
+                t_tail=min(prep.a.max() / rc, 0.25),
+                built=pair_graph(False),
             )
             near = plan["three"]["near"]  # the pairs whose triples are computed
             three = {
@@ -734,7 +805,14 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     elif prep.ok.all() and not must.any() and n > 2:
         tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
         rest = three_body.rest_bound(
-            prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=min(prep.a.max() / rc, 0.25)
+            prep.a,
+            qe,
+            i_idx,
+            j_idx,
+            r,
+            tail_row,
+            t_tail=min(prep.a.max() / rc, 0.25),
+            built=pair_graph(False),
         )
         # the triples computed: both pairs closer than r3, grown until the others' bound fits
         r3 = 8 * prep.a.max()
@@ -767,13 +845,13 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             break
     # the post: its reflection computed where the particles are free circles that need no
     # cluster, else particles whose reflection bound does not fit are solved with it
-    post, graph = None, None
+    post = None
     post_planned = plan is None or plan["post"]
     if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any() and post_planned:
         c = complex(*iface.centre) / ell
         Rm, Rring = iface.Rm / ell, iface.Rring / ell
         tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
-        graph = post_reflection.graph(prep.a, i_idx, j_idx, r, np.abs(prep.z - c), Rm, Rring)
+        graph = pair_graph(True)
         rest_p = post_reflection.rest_bound(
             prep.a,
             qe,
@@ -814,16 +892,15 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         L_post = np.abs(prep.z - c)
         args = (prep.a, prep.Q - prep.Qhost, qe, i_idx, j_idx, r, prep.z, c, s_post, iface.Rm / ell)
         kw = {"tail_row": tail_row, "t_tail": min(prep.a.max() / rc, 0.25)}
-        if graph is None:
-            graph = post_reflection.graph(prep.a, i_idx, j_idx, r, L_post, iface.Rm / ell, iface.Rring / ell)
-        kw["built"] = graph
+        kw["built"] = pair_graph(True)
         best = (math.inf, None)
         radii = (0.0,) if math.isfinite(iface.lc) else (0.0, 12.0, 24.0, 48.0, 96.0)
         if plan is not None:
             radii = (plan["host modes radius"],)
-        for r_hi in radii:
-            near = r < r_hi * prep.a.max()
-            b = host_modes.bound(*args, iface.Rring / ell, **kw, computed=near)
+        masks = [r < r_hi * prep.a.max() for r_hi in radii]
+        for r_hi, near, b in zip(
+            radii, masks, host_modes.bounds(*args, iface.Rring / ell, **kw, masks=masks), strict=True
+        ):
             if near.any() and math.isfinite(b):
                 b += host_modes.direct_tail(prep.a, qe, i_idx[near], j_idx[near], r[near], L_post, s_post)
             if b < best[0] or plan is not None:
@@ -868,7 +945,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             break
         q1, q2 = qe[i_idx[idx]], qe[j_idx[idx]]
         _, _, _, _, _, e_true = _far_errors(r[idx], a_pair[idx], q1, q2, ordr)
-        fit = idx[e_true <= per]
+        fit = idx[(e_true <= per) & far[idx]]  # the series' error is stated for a / r <= 1/4
         method[fit] = f"series {ordr}"
         remaining[fit] = False
     method[remaining] = "exact"

@@ -12,8 +12,9 @@ below (their bounds with their errors).  The angular derivative is exact in form
 Bounded here: the neglected pairs, the unlisted tail (|r f'(r) / f(r)| falls with r for a
 one-signed series, so its value at the neighbour radius serves for every pair beyond), and
 the kept pairs' series or exact-solution errors (the energy's error in P for the angular
-and torque parts; ``capsym.pair.force``'s error for the radial part, measured against the
-exact free force for the series, an a-posteriori estimate for the exact solution).
+and torque parts; for the radial part, the series slope's truncation bounded as the series'
+own (``capsym.scene.compile._far_slopes``), and ``capsym.pair.force``'s a-posteriori estimate
+for the exact solution).
 
 For a particle outside the pair law (not a free circle with quadrupole data) the largest
 contact-line height stands for abs(Q), as in the energy's neglect bound, and its footprint's

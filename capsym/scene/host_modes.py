@@ -14,7 +14,7 @@ pi s (a_k / L_k)^m |beta_m^(k)| a_k^m.  In the norm of ``capsym.scene.three_body
 modes start with sup_n s (a / L)^n / (n lam^(n - 2)) = s (a / L)^3 / (3 lam) (a / L < lam).  The
 bound is the sum over every path of hops (``capsym.scene.post_reflection.graph``) of
 (end weight) x (gains) x (start norm), less the paths that start and end in mode 2 (the
-model's own): p = 0 and 1 hops exactly, the rest by the spectral-norm series.
+model's own): p = 0, 1 and 2 hops path by path, the rest by the spectral-norm series.
 """
 
 from __future__ import annotations
@@ -52,6 +52,14 @@ def bound(
     terms (``direct``) are in the energy, left out of the first term here.  Returns inf where the
     series do not converge.
     """
+    args = (a, Q, qe, i_idx, j_idx, r, z, centre, s, Rm, Rring)
+    return bounds(*args, tail_row=tail_row, t_tail=t_tail, masks=[computed], built=built)[0]
+
+
+def bounds(
+    a, Q, qe, i_idx, j_idx, r, z, centre, s, Rm, Rring, tail_row=0.0, t_tail=0.25, masks=(None,), built=None
+):
+    """``bound`` for each of several ``computed`` masks (the rest of the bound is shared)."""
     from scipy.sparse import coo_matrix
 
     n = len(a)
@@ -59,26 +67,23 @@ def bound(
     d = np.abs(z - centre)
     u = a / d  # a / L
     if np.max(u) >= lam:
-        return math.inf
+        return [math.inf] * len(masks)
     built = pr.graph(a, i_idx, j_idx, r, d, Rm, Rring) if built is None else built
     if built is False:
-        return math.inf
+        return [math.inf] * len(masks)
     M, F = built
     size = M.shape[0]
     # end weights: mode 2 (the model's quadrupole) and the higher modes
     Eq = F.multiply(np.concatenate([2 * math.pi * qe, [0.0, 0.0]])[:, None]).tocsr()
     rows, cols, vals = [], [], []
-    rows0, cols0, vals0 = [], [], []  # the direct terms not computed
-    keep = np.ones(len(r), bool) if computed is None else ~computed
     for ki, ii in ((j_idx, i_idx), (i_idx, j_idx)):  # end k, source i
         x = u[ki] * a[ki] / r
         y = lam * a[ii] / r
         rows.append(ki)
         cols.append(ii)
         vals.append(math.pi * s * lam**-2 * _sum_modes(x, y, 2))
-        rows0.append(ki[keep])
-        cols0.append(ii[keep])
-        vals0.append(vals[-1][keep])
+    pair_vals = np.concatenate(vals)  # one entry per pair and orientation
+    pair_cols = np.concatenate(cols)
     k = np.arange(n)
     # from the post's multipoles (weight mu, modes >= 1) and from its mean
     y = mu * Rm / d
@@ -93,35 +98,42 @@ def bound(
         vals.append(math.pi * s / Lam * x**3 / 3 / (1 - x))
     v = np.concatenate(vals)
     if np.any(~np.isfinite(v)):
-        return math.inf
+        return [math.inf] * len(masks)
     Eh = coo_matrix((v, (np.concatenate(rows), np.concatenate(cols))), shape=(size, size)).tocsr()
     q = np.concatenate([qe, [0.0, 0.0]])
     qh = np.concatenate([s * u**3 / (3 * lam), [0.0, 0.0]])
     E_all, x_all = Eq + Eh, q + qh
     ones = np.ones(size)
-    # direct terms (no hop) of the pairs not computed: their end weights, both kinds of end
-    r0, c0 = np.concatenate(rows0), np.concatenate(cols0)
+    # direct terms (no hop) of each pair: their end weights, both kinds of end, less the
+    # model's own (mode 2 to mode 2); summed over the pairs whose direct terms are not computed
     fq0 = np.concatenate(
         [
-            2 * math.pi * qe[ki[keep]] * tb._last_hop(a[ii[keep]] / r[keep], a[ki[keep]] / r[keep])
+            2 * math.pi * qe[ki] * tb._last_hop(a[ii] / r, a[ki] / r)
             for ki, ii in ((j_idx, i_idx), (i_idx, j_idx))
         ]
     )
-    Eq0 = coo_matrix((fq0, (r0, c0)), shape=(size, size)).tocsr()
-    Eh0 = coo_matrix((np.concatenate(vals0), (r0, c0)), shape=(size, size)).tocsr()
-    low = float(ones @ ((Eq0 + Eh0) @ x_all) - ones @ (Eq0 @ q))
-    low += float(ones @ (E_all @ (M @ x_all)) - ones @ (Eq @ (M @ q)))
+    direct0 = (fq0 + pair_vals) * x_all[pair_cols] - fq0 * q[pair_cols]
+    # one and two hops summed path by path (every weight is >= 0), three or more by the norm series
+    Mx, Mq = M @ x_all, M @ q
+    MMx = M @ Mx
+    hops = float(ones @ (E_all @ Mx) - ones @ (Eq @ Mq))
+    hops += float(ones @ (E_all @ MMx) - ones @ (Eq @ (M @ Mq)))
     k_inf, k_one, tau = pr.norms(M, tail_row, t_tail)
     rho = math.sqrt((k_inf + tau) * (k_one + tau))
     if rho >= 1 or k_inf + tau >= 1:
-        return math.inf
-    rest = float(np.linalg.norm(E_all.T @ ones) * np.linalg.norm(M @ (M @ x_all)) / (1 - rho))
+        return [math.inf] * len(masks)
+    rest = float(np.linalg.norm(E_all.T @ ones) * np.linalg.norm(M @ MMx) / (1 - rho))
     # pairs not enumerated, in the inf-norm: their end weights are below tau times the largest
     e_inf = float(np.max(np.asarray(E_all.sum(axis=1)).ravel()))
     e_tau = tau * (2 * math.pi * float(qe.max()) + math.pi * s * float(np.max(u)) ** 3)
     xk, x0 = k_inf + tau, k_inf
     missing = max(0.0, n * float(x_all.max()) * ((e_inf + e_tau) / (1 - xk) - e_inf / (1 - x0)))
-    return max(low, 0.0) + rest + missing
+    out = []
+    for computed in masks:
+        keep = np.ones(len(r), bool) if computed is None else ~np.asarray(computed, bool)
+        low = float(np.sum(direct0[np.concatenate([keep, keep])])) + hops
+        out.append(max(low, 0.0) + rest + missing)
+    return out
 
 
 #: modes of the host's disturbance computed in the direct interactions (the rest bounded)

@@ -167,8 +167,13 @@ def graph(a, i_idx, j_idx, r, d=None, Rm=None, Rring=None):
     if np.any(~np.isfinite(g)):
         return False
     ri, ci = np.concatenate(rows), np.concatenate(cols)
-    M = coo_matrix((g, (ri, ci)), shape=(size, size)).tocsr()
-    F = coo_matrix((np.concatenate(fm), (ri, ci)), shape=(size, size)).tocsr()
+    # one sort of the (unique) entries serves both matrices: build with the entries' indices
+    order = coo_matrix((np.arange(1, len(g) + 1, dtype=float), (ri, ci)), shape=(size, size)).tocsr()
+    perm = order.data.astype(np.int64) - 1
+    M = order.copy()
+    M.data = g[perm]
+    F = order
+    F.data = np.concatenate(fm)[perm]
     return M, F
 
 

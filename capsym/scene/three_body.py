@@ -180,27 +180,25 @@ def _last_hop(t, s, lam=LAMBDA):
     return (s / lam) ** 2 * y * ((1 - y) ** -3 - 1)
 
 
-def rest_bound(a, qe, i_idx, j_idx, r, tail_row=0.0, t_tail=0.25):
+def rest_bound(a, qe, i_idx, j_idx, r, tail_row=0.0, t_tail=0.25, built=None):
     """Bound on every path of three hops or more (see the module docstring).
 
     ``tail_row`` bounds, for every particle, the sum of (a_max / r)^4 over the pairs not
     enumerated, all with a_max / r <= ``t_tail`` (G / (t s)^2 and F / (t s)^2 grow with t and s).
+    ``built``: the gains and last hops of ``capsym.scene.post_reflection.graph`` for these
+    pairs, if already built (its particle block is M and F here).
     """
-    from scipy.sparse import coo_matrix
+    from capsym.scene.post_reflection import graph
 
     n = len(a)
     if not len(r):
         return 0.0
-    ti, tj = a[i_idx] / r, a[j_idx] / r
-    if np.max(np.maximum(ti, tj)) > 1 / 3:
+    built = graph(a, i_idx, j_idx, r) if built is None else built
+    if built is False:
         return math.inf
-    # M[l, i]: from i to l, t = a_i / r, s = a_l / r
-    rows = np.concatenate([j_idx, i_idx])
-    cols = np.concatenate([i_idx, j_idx])
-    gm = np.concatenate([_gain(ti, tj), _gain(tj, ti)])
-    fm = np.concatenate([_last_hop(ti, tj), _last_hop(tj, ti)])
-    M = coo_matrix((gm, (rows, cols)), shape=(n, n)).tocsr()
-    F = coo_matrix((fm, (rows, cols)), shape=(n, n)).tocsr()
+    M, F = built
+    if M.shape[0] > n:
+        M, F = M[:n, :n], F[:n, :n]
     v = M @ (M @ qe)
     # three hops; those that only go back and forth between two particles are in the pair solution
     two = F.multiply(M.T).multiply(M)
