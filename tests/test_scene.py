@@ -350,3 +350,22 @@ def test_post_forces_and_torques_within_bound(L):
         et = np.abs(m.torques() / (GAMMA * ELL**2) - sol.torques)
         assert np.all(ef <= m.force_bound / (GAMMA * ELL) + math.sqrt(2) * sol.force_error)
         assert np.all(et <= m.torque_bound / (GAMMA * ELL**2) + sol.force_error)
+
+
+@pytest.mark.parametrize("order", [4, 8, 14, 20, 26])
+def test_series_slopes_within_their_bound(order):
+    """The series pairs' radial forces (``_far_slopes``) against the exact free pair's force,
+    where that is accurate enough to judge (4 <= r / a <= 8), and the bound not 10x loose."""
+    from capsym import pair
+    from capsym.scene.compile import _far_slopes
+
+    r = np.array([4.0, 4.5, 5.0, 6.0, 8.0])
+    one, zero = np.ones_like(r), np.zeros_like(r)
+    fR, eFR = pair.force(r, a=one, h1=one, h2=zero, tol=1e-15)
+    fS, eFS = pair.force(r, a=one, h1=one, h2=one, tol=1e-15)
+    dR, dP, eR, eP = _far_slopes(r, one, order)
+    judged = (eR > 10 * eFR) & (eP > 10 * (eFS + 2 * eFR))
+    assert judged.sum() >= 2
+    errR, errP = np.abs(dR + fR), np.abs(dP + (fS - 2 * fR))
+    assert np.all(errR[judged] <= eR[judged]) and np.all(errP[judged] <= eP[judged])
+    assert np.all(errR[judged] > eR[judged] / 10) and np.all(errP[judged] > eP[judged] / 10)

@@ -162,3 +162,41 @@ def test_post_reflection_against_the_solver():
         assert np.allclose(
             m.forces() / (GAMMA * ELL), sol.forces, rtol=1e-5, atol=1e-6 * np.abs(sol.forces).max()
         )
+
+
+def test_hop_gains_against_mpmath_including_tiny_ratios():
+    """The gains and last hops of the bounds (products, not powers, and no cancellation in
+    (1 - y)^-k - 1 for small y) against mpmath at 40 digits, down to a / r = 1e-9."""
+    import mpmath as mp
+
+    from capsym.scene import host_modes as hm
+
+    rng = np.random.default_rng(0)
+    lam = tb.LAMBDA
+    t = np.concatenate([rng.uniform(0, 1 / 3, 50), [1e-9, 1e-5]])
+    s = np.concatenate([rng.uniform(0, 1 / 3, 50), [1e-3, 0.3]])
+    with mp.workdps(40):
+
+        def gain(t, s):
+            y, v = mp.mpf(t) * lam, mp.mpf(s) / lam
+            best = max(v**2 * y * ((1 - y) ** -3 - 1), v**3 * y * ((1 - y) ** -4 - 1))
+            w = v / (1 - y)
+            return max(best, y / (1 - y) * w**4 if w < 1 else mp.inf)
+
+        def last(t, s):
+            y, v = mp.mpf(t) * lam, mp.mpf(s) / lam
+            return v**2 * y * ((1 - y) ** -3 - 1)
+
+        def modes(x, y, first):
+            x, y = mp.mpf(x), mp.mpf(y)
+            total = mp.fsum(x**m * y * ((1 - y) ** -(m + 1) - (first == 2)) for m in range(3, hm.MODES + 1))
+            w = x / (1 - y)
+            return total + y / (1 - y) * w ** (hm.MODES + 1) / (1 - min(w, mp.mpf("0.999")))
+
+        for got, want in (
+            (tb._gain(t, s), [gain(*p) for p in zip(t, s, strict=True)]),
+            (tb._last_hop(t, s), [last(*p) for p in zip(t, s, strict=True)]),
+            (hm._sum_modes(s * 0.9, t, 1), [modes(0.9 * b, a, 1) for a, b in zip(t, s, strict=True)]),
+            (hm._sum_modes(s * 0.9, t, 2), [modes(0.9 * b, a, 2) for a, b in zip(t, s, strict=True)]),
+        ):
+            assert np.allclose(got, [float(w) for w in want], rtol=1e-14, atol=0)

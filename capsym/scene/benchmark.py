@@ -64,37 +64,46 @@ def reference(scene: Scene) -> float:
 
 
 def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
+    """Compiled (fresh, and re-evaluated with its plan, as along a trajectory) against naive:
+    CPU seconds for the energy and the forces, errors against the solver where feasible."""
     from capsym.bench import _table
 
+    clock = time.process_time  # CPU: the machine's two cores are shared
     rows = []
     for n in sizes:
         scene = crowd(n)
-        t = time.perf_counter()
+        t = clock()
         e_naive, _ = naive(scene)
-        t_naive = time.perf_counter() - t
+        t_naive = clock() - t
         ref = reference(scene) if n <= 10 else None
         for tol in tols:
-            t = time.perf_counter()
+            t = clock()
             try:
                 m = compile(scene, tol=tol, relative=True)
                 e, _ = m.energy(), m.forces()
             except ValueError as err:
                 achieved = float(str(err).split("achieved is ")[1].split(" J")[0])
+                unreachable = f"unreachable: {achieved / abs(e_naive):.1e}"
                 rows.append(
                     [
                         str(n),
                         f"{tol:g}",
-                        f"{time.perf_counter() - t:.3g}",
+                        f"{clock() - t:.3g}",
+                        "-",
                         f"{t_naive:.3g}",
                         "-",
                         "-",
                         "-",
-                        f"unreachable: {achieved / abs(e_naive):.1e}",
+                        unreachable,
                         "-",
                     ]
                 )
                 continue
-            t_c = time.perf_counter() - t
+            t_c = clock() - t
+            t = clock()
+            planned = compile(scene, tol=tol, relative=True, plan=m.plan)
+            planned.energy(), planned.forces()
+            t_p = clock() - t
             err_c = "-" if ref is None else f"{abs(e - ref) / abs(ref):.1e}"
             err_n = "-" if ref is None else f"{abs(e_naive - ref) / abs(ref):.1e}"
             rows.append(
@@ -102,8 +111,9 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
                     str(n),
                     f"{tol:g}",
                     f"{t_c:.3g}",
+                    f"{t_p:.3g}",
                     f"{t_naive:.3g}",
-                    f"{t_naive / t_c:.1f}",
+                    f"{t_naive / t_c:.2g} / {t_naive / t_p:.2g}",
                     err_c,
                     err_n,
                     f"{m.error_bound / abs(e):.1e}",
@@ -113,12 +123,13 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
     head = [
         "N",
         "tol (rel.)",
-        "compiled s",
-        "naive s",
-        "speed-up",
+        "compiled CPU s",
+        "with its plan CPU s",
+        "naive CPU s",
+        "speed-up (fresh / plan)",
         "compiled err vs solve",
         "naive err vs solve",
         "bound (rel.)",
-        "compiled - naive (abs., rel.)",
+        "compiled - naive (rel.)",
     ]
     return _table(head, rows)

@@ -815,21 +815,23 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             built=pair_graph(False),
         )
         # the triples computed: both pairs closer than r3, grown until the others' bound fits
-        r3 = 8 * prep.a.max()
-        while True:
+        ladder = [8 * prep.a.max()]
+        while ladder[-1] < rc:
+            ladder.append(ladder[-1] * 1.5)
+        masks = []
+        for r3 in ladder:  # the radii whose triples fit in memory
             near = r < r3
             deg = np.bincount(np.concatenate([i_idx[near], j_idx[near]]), minlength=n)
             if np.sum(deg * (deg - 1) // 2) > _MAX_TRIPLES:
                 break
-            uncomputed = three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail)
+            masks.append(near)
+        bounds = three_body.leading_bounds(prep.a, qe, i_idx, j_idx, r, masks, g_tail)
+        for r3, near, uncomputed in zip(ladder, masks, bounds, strict=False):
             if rest + uncomputed <= share["three-body"] * 0.9:  # the modes' tail comes on top
                 tri = three_body.triples(n, i_idx[near], j_idx[near])
                 three = {"triples": tri, "rest": rest, "uncomputed": uncomputed, "radius": r3, "near": near}
                 chosen = "none: the three-body term is computed"
                 break
-            if r3 >= rc:
-                break
-            r3 *= 1.5
     for radius in () if (three is not None or plan is not None) else (None, *_CLUSTER_RADII, math.inf):
         if radius is None:
             edges = must

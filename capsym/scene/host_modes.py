@@ -34,10 +34,17 @@ def _sum_modes(x, y, first):
     """sum_{m >= 3} x^m S_first(m, y), S_2 = y [(1 - y)^-(m + 1) - 1], S_1 = y (1 - y)^-(m + 1);
     the modes beyond MODES by a geometric series in x / (1 - y) (inf where it diverges)."""
     total = np.zeros_like(x)
+    inv = 1 / (1 - y)
+    log1m = np.log1p(-y)
+    inv_m1 = inv**4  # (1 - y)^-(m + 1) at m = 3, then by products (powers of arrays are slow)
+    xm = x**3
     for m in range(3, MODES + 1):
-        S = y * ((1 - y) ** (-(m + 1)) - (1.0 if first == 2 else 0.0))
-        total += x**m * S
-    w = x / (1 - y)
+        # (1 - y)^-(m + 1) - 1 without cancellation for small y
+        S = -np.expm1((m + 1) * log1m) * inv_m1 if first == 2 else inv_m1
+        total += xm * (y * S)
+        inv_m1 = inv_m1 * inv
+        xm = xm * x
+    w = x * inv
     tail = np.where(w < 1, y / (1 - y) * w ** (MODES + 1) / (1 - np.minimum(w, 0.999)), np.inf)
     return total + tail
 

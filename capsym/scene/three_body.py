@@ -135,6 +135,11 @@ def leading_bound(a, qe, i_idx, j_idx, r, mask, g_tail=0.0):
     sum_i sum_{j != k} sum_m |c_m| a_i^(2m) w_ij w_ik (a_i^2 / (r_ij r_ik))^(m - 2),
     bounded with x <= a_i^2 / r_min^2; w_ij = |Q_j| a_j^2 / r_ij^4 (``mask`` marks the pairs
     whose triples are computed; a triple is computed when both its pairs are)."""
+    return leading_bounds(a, qe, i_idx, j_idx, r, [mask], g_tail)[0]
+
+
+def leading_bounds(a, qe, i_idx, j_idx, r, masks, g_tail=0.0):
+    """``leading_bound`` for each of several masks (the sums over every pair are shared)."""
     n = len(a)
     w_ij = qe[j_idx] * a[j_idx] ** 2 / r**4
     w_ji = qe[i_idx] * a[i_idx] ** 2 / r**4
@@ -144,8 +149,7 @@ def leading_bound(a, qe, i_idx, j_idx, r, mask, g_tail=0.0):
         h = np.bincount(i_idx, (w_ij * m) ** 2, n) + np.bincount(j_idx, (w_ji * m) ** 2, n)
         return g, h
 
-    g, h = sums(np.ones(len(r)))
-    gk, hk = sums(mask.astype(float))
+    g, h = sums(1.0)
     g = g + g_tail
     rmin = np.full(n, np.inf)
     if len(r):
@@ -153,7 +157,12 @@ def leading_bound(a, qe, i_idx, j_idx, r, mask, g_tail=0.0):
         np.minimum.at(rmin, j_idx, r)
     x = np.minimum(a**2 / rmin**2, 0.25)
     series = sum(abs(_coefficients(m)) * x ** (m - 2) for m in range(2, MODES + 1)) + _mode_tail(x)
-    return float(np.sum(a**4 * series * ((g**2 - h) - (gk**2 - hk))))
+    weight = a**4 * series
+    out = []
+    for mask in masks:
+        gk, hk = sums(np.asarray(mask, float))
+        out.append(float(np.sum(weight * ((g**2 - h) - (gk**2 - hk)))))
+    return out
 
 
 def _gain(t, s, lam=LAMBDA):
@@ -167,9 +176,16 @@ def _gain(t, s, lam=LAMBDA):
     (each term is below y (1 - y)^-(m + 1) (s / lam)^m)."""
     y = t * lam
     v = s / lam
-    best = np.maximum(v**2 * y * ((1 - y) ** -3 - 1), v**3 * y * ((1 - y) ** -4 - 1))
-    w = v / (1 - y)
-    beyond = np.where(w < 1, y / (1 - y) * w**4, np.inf)
+    inv = 1 / (1 - y)
+    inv3 = inv * inv * inv
+    v2 = v * v
+    # (1 - y)^-3 - 1 and (1 - y)^-4 - 1 without cancellation for small y
+    best = np.maximum(
+        v2 * y * (y * (3 - 3 * y + y * y) * inv3), v2 * v * y * (y * (4 - y * (6 - y * (4 - y))) * inv3 * inv)
+    )
+    w = v * inv
+    w2 = w * w
+    beyond = np.where(w < 1, y * inv * (w2 * w2), np.inf)
     return np.maximum(best, beyond)
 
 
@@ -177,7 +193,9 @@ def _last_hop(t, s, lam=LAMBDA):
     """F = sum_{n >= 2} C(n + 1, 2) t^n lam^(n - 2) s^2 = (s / lam)^2 y [(1 - y)^-3 - 1], y = t lam:
     the last hop, from i's outgoing field (in the norm of ``_gain``) to l's regular mode 2."""
     y = t * lam
-    return (s / lam) ** 2 * y * ((1 - y) ** -3 - 1)
+    inv = 1 / (1 - y)
+    v = s / lam
+    return v * v * y * (y * (3 - 3 * y + y * y) * inv * inv * inv)  # (1 - y)^-3 - 1, no cancellation
 
 
 def rest_bound(a, qe, i_idx, j_idx, r, tail_row=0.0, t_tail=0.25, built=None):
