@@ -23,7 +23,8 @@ Ladder per pair, each with its error bound:
 - neglected, bound |E_pair| <= (|Q1|^2 + |Q2|^2) R(r) + |Q1 Q2| |P(r)| with R, P summed
   from the exact far-field series (all terms of one sign, so the leading terms
   12 pi a^4 |h1 h2| / r^4 and 18 pi a^8 (h1^2 + h2^2) / r^8 times the safety factor of the
-  next terms); pairs beyond the neighbour radius are bounded together by a packing sum;
+  next terms); pairs beyond the neighbour radius are bounded together by sums of r^-p over
+  the centres beyond it (``capsym.scene.tail_sums``: cell sums of where they are);
 - the far-field series at the lowest order whose error (``capsym.bipolar.far_field``) fits;
 - the exact pair (``capsym.pair``);
 - a cluster solve (``capsym.meniscus.solve``) for particles that are not free circles with
@@ -360,11 +361,13 @@ def _neglect_bound(r, a, q1, q2):
 
 
 def _tail(prep: _Prep, rc: float) -> float:
-    """Bound on all pairs farther apart than rc (not enumerated): a packing sum.
+    """Bound on all pairs farther apart than rc (not enumerated), from sums of r^-p over the
+    centres beyond rc (``_packing``).
 
     Footprints hold disjoint disks of radius ``inner`` about their centres, so the centres
     beyond rc number at most (area) / (pi inner^2) per area, and sum_j r^-p over them is at
-    most (2 / inner^2) [u^(2-p)/(p-2) + a u^(1-p)/(p-1)], u = rc - 2 a_max.
+    most (2 / inner^2) [u^(2-p)/(p-2) + a u^(1-p)/(p-1)], u = rc - 2 a_max, whatever the
+    arrangement; the cell sums of where the centres are is usually far less.
     """
     amax = prep.a.max()
     if rc <= 2 * amax:
@@ -588,8 +591,8 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         skin or the bound no longer meets ``tol``.
     skin : float
         Distance (m) the particles may move before this model's plan is stale: pairs up to
-        the neighbour radius plus twice the skin are enumerated, so that the packing bound
-        on the pairs left out stays valid.
+        the neighbour radius plus twice the skin are enumerated, so that the bound on the
+        pairs left out (recomputed at each evaluation) covers every pair not listed.
 
     Returns
     -------
