@@ -938,8 +938,8 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     kept = ~neglected & ~in_cluster
     n_kept = int(kept.sum())
     per = share["pairs"] / max(n_kept, 1)
-    method = np.full(len(r), "neglected", dtype=object)
-    method[in_cluster] = "cluster"
+    method = np.full(len(r), _NEGLECTED, dtype=np.int8)  # codes: see _method_name
+    method[in_cluster] = _CLUSTER
     E, F, T = float(np.sum(E_host)), F_host.copy(), T_host.copy()
     pair_err = 0.0
     remaining = kept.copy()
@@ -951,16 +951,20 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         q1, q2 = qe[i_idx[idx]], qe[j_idx[idx]]
         _, _, _, _, _, e_true = _far_errors(r[idx], a_pair[idx], q1, q2, ordr)
         fit = idx[(e_true <= per) & far[idx]]  # the series' error is stated for a / r <= 1/4
-        method[fit] = f"series {ordr}"
+        method[fit] = ordr
         remaining[fit] = False
-    method[remaining] = "exact"
+    method[remaining] = _EXACT
     if plan is not None:
-        if np.any((plan["method"] == "cluster") != in_cluster):
+        if np.any((plan["method"] == _CLUSTER) != in_cluster):
             raise StalePlan("the clusters changed")
         method = plan["method"]
-    for m in sorted(set(method[kept])):
-        idx = np.flatnonzero(kept & (method == m))
-        kind, ordr = ("series", int(m.split()[1])) if m.startswith("series") else ("exact", 0)
+    kept_idx = np.flatnonzero(kept)
+    by_method = kept_idx[np.argsort(method[kept_idx], kind="stable")]
+    codes, starts = np.unique(method[by_method], return_index=True)
+    groups_by_method = np.split(by_method, starts[1:]) if len(by_method) else []
+    for code, idx in zip(codes, groups_by_method, strict=True):
+        m = _method_name(code)
+        kind, ordr = ("series", int(code)) if code > 0 else ("exact", 0)
         i, j = i_idx[idx], j_idx[idx]
         q1, q2 = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
         e, dr, dth, W1, W2, err, errs = _pair_values(kind, ordr, r[idx], a_pair[idx], q1, q2, theta[idx])
@@ -977,9 +981,10 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             dx = 2 * np.real(W * -prep.dQhost[k, 0])
             dy = 2 * np.real(W * -prep.dQhost[k, 1])
             geo = f2 if side == 2 else -f2
-            np.add.at(F, k, geo - (dx + 1j * dy))
+            f = geo - (dx + 1j * dy)
+            F += np.bincount(k, f.real, n) + 1j * np.bincount(k, f.imag, n)
             # torque: dQe/dalpha = -2 i Q
-            np.add.at(T, k, -2 * np.real(W * (-2j) * prep.Q[k]))
+            T += np.bincount(k, -2 * np.real(W * (-2j) * prep.Q[k]), n)
         counts[m] = len(idx)
     spent["pairs"] = pair_err
     if hi is not None:
@@ -1116,6 +1121,16 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             "host modes radius": hi_radius,
             "method": method,
         },
+    )
+
+
+#: the method codes of the listed pairs (a positive code is the far-field series' order)
+_NEGLECTED, _CLUSTER, _EXACT = -2, -1, 0
+
+
+def _method_name(code) -> str:
+    return {_NEGLECTED: "neglected", _CLUSTER: "cluster", _EXACT: "exact"}.get(
+        int(code), f"series {int(code)}"
     )
 
 
