@@ -14,7 +14,9 @@ pi s (a_k / L_k)^m |beta_m^(k)| a_k^m.  In the norm of ``capsym.scene.three_body
 modes start with sup_n s (a / L)^n / (n lam^(n - 2)) = s (a / L)^3 / (3 lam) (a / L < lam).  The
 bound is the sum over every path of hops (``capsym.scene.post_reflection.graph``) of
 (end weight) x (gains) x (start norm), less the paths that start and end in mode 2 (the
-model's own): p = 0, 1 and 2 hops path by path, the rest by the spectral-norm series.
+model's own): p = 0, 1 and 2 hops path by path, the rest by the spectral-norm series; the
+paths through pairs not listed in the inf-norm, by the kinds of their start and end (the
+mode-2-to-mode-2 ones are the pair law's tail and the three-body and post bounds').
 """
 
 from __future__ import annotations
@@ -130,11 +132,20 @@ def bounds(
     if rho >= 1 or k_inf + tau >= 1:
         return [math.inf] * len(masks)
     rest = float(np.linalg.norm(E_all.T @ ones) * np.linalg.norm(M @ MMx) / (1 - rho))
-    # pairs not enumerated, in the inf-norm: their end weights are below tau times the largest
-    e_inf = float(np.max(np.asarray(E_all.sum(axis=1)).ravel()))
-    e_tau = tau * (2 * math.pi * float(qe.max()) + math.pi * s * float(np.max(u)) ** 3)
+    # pairs not enumerated, in the inf-norm, by the kinds of a path's start and end: every path
+    # with a factor from an unlisted pair is below start x (row sums + tau)^hops x end, and
+    # the paths from mode 2 to mode 2 are the model's own (the pair law's tail and the
+    # three-body and post bounds), so only the other three kinds are summed here
     xk, x0 = k_inf + tau, k_inf
-    missing = max(0.0, n * float(x_all.max()) * ((e_inf + e_tau) / (1 - xk) - e_inf / (1 - x0)))
+    ends = {
+        "q": (float(np.max(np.asarray(Eq.sum(axis=1)).ravel())), tau * 2 * math.pi * float(qe.max())),
+        "h": (float(np.max(np.asarray(Eh.sum(axis=1)).ravel())), tau * math.pi * s * float(np.max(u)) ** 3),
+    }
+    starts = {"q": float(qe.max()), "h": float(np.max(qh))}
+    missing = 0.0
+    for start, end in (("q", "h"), ("h", "q"), ("h", "h")):
+        e_inf, e_tau = ends[end]
+        missing += n * starts[start] * max(0.0, (e_inf + e_tau) / (1 - xk) - e_inf / (1 - x0))
     out = []
     for computed in masks:
         keep = np.ones(len(r), bool) if computed is None else ~np.asarray(computed, bool)
