@@ -781,6 +781,15 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
                 graphs[False] = post_reflection.graph(prep.a, i_idx, j_idx, r)
         return graphs[with_post]
 
+    # each particle's sum of (a_max / r)^4 over the pairs not listed, for the reflections' bounds
+    tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+
+    def three_rest():
+        t_tail = min(prep.a.max() / rc, 0.25)
+        return three_body.rest_bound(
+            prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=t_tail, built=pair_graph(False)
+        )
+
     # free circles of one kind far enough apart: the three-body term computed, the rest bounded
     three = None
     if plan is not None:
@@ -788,17 +797,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             raise StalePlan("a pair outside the pair law")
         groups, chosen = plan["groups"], plan["chosen"]
         if plan["three"] is not None:
-            tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
-            rest = three_body.rest_bound(
-                prep.a,
-                qe,
-                i_idx,
-                j_idx,
-                r,
-                tail_row,
-                t_tail=min(prep.a.max() / rc, 0.25),
-                built=pair_graph(False),
-            )
+            rest = three_rest()
             near = plan["three"]["near"]  # the pairs whose triples are computed
             three = {
                 **plan["three"],
@@ -806,17 +805,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
                 "uncomputed": three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail),
             }
     elif prep.ok.all() and not must.any() and n > 2:
-        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
-        rest = three_body.rest_bound(
-            prep.a,
-            qe,
-            i_idx,
-            j_idx,
-            r,
-            tail_row,
-            t_tail=min(prep.a.max() / rc, 0.25),
-            built=pair_graph(False),
-        )
+        rest = three_rest()
         # the triples computed: both pairs closer than r3, grown until the others' bound fits
         ladder = [8 * prep.a.max()]
         while ladder[-1] < rc:
@@ -855,7 +844,6 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any() and post_planned:
         c = complex(*iface.centre) / ell
         Rm, Rring = iface.Rm / ell, iface.Rring / ell
-        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
         graph = pair_graph(True)
         rest_p = post_reflection.rest_bound(
             prep.a,
@@ -893,7 +881,6 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         # the pairs closer than r_hi (on the log host), the rest of their interactions bounded
         c = complex(*iface.centre) / ell
         s_post = iface.Rm * math.tan(iface.psi) / ell
-        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
         L_post = np.abs(prep.z - c)
         args = (prep.a, prep.Q - prep.Qhost, qe, i_idx, j_idx, r, prep.z, c, s_post, iface.Rm / ell)
         kw = {"tail_row": tail_row, "t_tail": min(prep.a.max() / rc, 0.25)}
