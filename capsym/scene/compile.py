@@ -23,7 +23,8 @@ Ladder per pair, each with its error bound:
 - neglected, bound |E_pair| <= (|Q1|^2 + |Q2|^2) R(r) + |Q1 Q2| |P(r)| with R, P summed
   from the exact far-field series (all terms of one sign, so the leading terms
   12 pi a^4 |h1 h2| / r^4 and 18 pi a^8 (h1^2 + h2^2) / r^8 times the safety factor of the
-  next terms); pairs beyond the neighbour radius are bounded together by a packing sum;
+  next terms); pairs beyond the neighbour radius are bounded together by sums of r^-p over
+  the centres beyond it (``capsym.scene.tail_sums``: cell sums of where they are);
 - the far-field series at the lowest order whose error (``capsym.bipolar.far_field``) fits;
 - the exact pair (``capsym.pair``);
 - a cluster solve (``capsym.meniscus.solve``) for particles that are not free circles with
@@ -63,7 +64,7 @@ from capsym import pair as pairs
 from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.meniscus.heights import Constant, Undulation, _Sum
-from capsym.scene import gradient_bounds, host_modes, post_reflection, three_body
+from capsym.scene import gradient_bounds, host_modes, post_reflection, tail_sums, three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
 __all__ = ["Model", "StalePlan", "compile"]
@@ -82,6 +83,8 @@ _MAX_CLUSTER = 40
 _MAX_TRIPLES = 2_000_000
 #: scenes up to this many particles enumerate every pair
 _ALL_PAIRS = 64
+#: the powers of the tail sums the bounds use (``_packing``)
+_POWERS = (4, 5, 8, 9)
 
 
 def _quadrupole(p: Particle):
@@ -195,6 +198,7 @@ class _Prep:
     inner: np.ndarray  # a disk radius each footprint holds (packing bound)
     Qhost: np.ndarray
     dQhost: np.ndarray  # (N, 2): d Qhost / dx, dy
+    sums: dict = field(default_factory=dict)  # rc -> {p: tail_sums.beyond}
 
 
 def _host_quadrupole(z, a, interface, ell, lc_log):
@@ -357,11 +361,13 @@ def _neglect_bound(r, a, q1, q2):
 
 
 def _tail(prep: _Prep, rc: float) -> float:
-    """Bound on all pairs farther apart than rc (not enumerated): a packing sum.
+    """Bound on all pairs farther apart than rc (not enumerated), from sums of r^-p over the
+    centres beyond rc (``_packing``).
 
     Footprints hold disjoint disks of radius ``inner`` about their centres, so the centres
     beyond rc number at most (area) / (pi inner^2) per area, and sum_j r^-p over them is at
-    most (2 / inner^2) [u^(2-p)/(p-2) + a u^(1-p)/(p-1)], u = rc - 2 a_max.
+    most (2 / inner^2) [u^(2-p)/(p-2) + a u^(1-p)/(p-1)], u = rc - 2 a_max, whatever the
+    arrangement; the cell sums of where the centres are is usually far less.
     """
     amax = prep.a.max()
     if rc <= 2 * amax:
@@ -382,11 +388,45 @@ def _tail(prep: _Prep, rc: float) -> float:
 
 
 def _packing(prep, rc, p):
-    """sum_j r_j^-p over centres beyond rc, bounded by their packing (see ``_tail``)."""
+    """sum_j r_j^-p over centres beyond rc, for every particle: the least of the densest
+    packing's bound (see ``_tail``), every particle at rc, and the cell sums of where the
+    centres are (``capsym.scene.tail_sums``; computed once per rc for the powers used)."""
     amax, inner = prep.a.max(), prep.inner.min()
     u = rc - 2 * amax
     dense = 2 / inner**2 * (u ** (2 - p) / (p - 2) + amax * u ** (1 - p) / (p - 1))
-    return min(dense, len(prep.z) / rc**p)  # or: at most every particle, each beyond rc
+    if rc not in prep.sums:
+        prep.sums[rc] = tail_sums.beyond(prep.z, rc, _POWERS)
+    cells = prep.sums[rc].get(float(p), math.inf)
+    return min(dense, len(prep.z) / rc**p, cells)
+
+
+def _far_slopes(r, a, order):
+    """dR/dr, dP/dr of the far-field series to (a/r)^order, and bounds on their truncation.
+
+    R = sum_k s_k x^k, P = sum_k p_k x^k, x = (a/r)^2, so dF/dr = -(2/r) sum_k k c_k x^k.  Each
+    series is one-signed, and so is the neglected part of its slope: it is bounded as
+    ``bipolar.far_field`` bounds the energy's, by twice its first term within the derived
+    order, or beyond it by the geometric tail with ratio 4 x (the growth of the coefficients),
+    here of k c_k x^k: sum_{k >= K} k t_K (4x)^(k - K) = t_K [K / (1 - 4x) + 4x / (1 - 4x)^2]."""
+    self_part, pair_part = bipolar._far_coefficients()
+    keep = order // 2 + 1
+    x = (a / r) ** 2
+    out = []
+    for c in (self_part, pair_part):
+        slope = 0 * x
+        for k in range(keep - 1, 0, -1):
+            slope = slope * x + k * c[k]
+        slope = -(2 / r) * slope * x
+        nxt = next((k for k in range(keep, len(c)) if c[k]), None)
+        if nxt is not None:
+            err = 2 * (2 / r) * nxt * abs(c[nxt]) * x**nxt
+        else:
+            K, y = len(c), 4 * x
+            tK = abs(c[-1]) * x ** (K - 1) * y  # the first term beyond the derived ones
+            err = 2 * (2 / r) * tK * (K / (1 - y) + y / (1 - y) ** 2)
+        out += [slope, err]
+    dR, eR, dP, eP = out
+    return dR, dP, eR, eP
 
 
 def _pair_values(method, order, r, a, q1, q2, theta):
@@ -395,18 +435,18 @@ def _pair_values(method, order, r, a, q1, q2, theta):
     one, zero = np.ones_like(r), np.zeros_like(r)
     if method == "series":
         R, P, eR, eP = _far_RP(r, a, order)
-        kw = {"method": "reflections", "order": order}
+        dR, dP, edR, edP = _far_slopes(r, a, order)
+        eFR, eFS = edR, edP + 2 * edR  # the symmetric pair's force is -(P' + 2 R')
     else:
         R, eR = pairs.energy(r, a=a, h1=one, h2=zero, error=True)
         S, eS = pairs.energy(r, a=a, h1=one, h2=one, error=True)
         P, eP = S - 2 * R, eS + 2 * eR
-        kw = {}
-    with warnings.catch_warnings():
-        # capsym.bipolar stores the complex step's error estimates in a real array (harmless)
-        warnings.simplefilter("ignore", np.exceptions.ComplexWarning)
-        fR, eFR = pairs.force(r, a=a, h1=one, h2=zero, **kw)
-        fS, eFS = pairs.force(r, a=a, h1=one, h2=one, **kw)
-    dR, dP = -fR, -(fS - 2 * fR)
+        with warnings.catch_warnings():
+            # capsym.bipolar stores the complex step's error estimates in a real array (harmless)
+            warnings.simplefilter("ignore", np.exceptions.ComplexWarning)
+            fR, eFR = pairs.force(r, a=a, h1=one, h2=zero)
+            fS, eFS = pairs.force(r, a=a, h1=one, h2=one)
+        dR, dP = -fR, -(fS - 2 * fR)
     e4 = np.exp(4j * theta)
     mix = q1 * q2 * e4
     E = (np.abs(q1) ** 2 + np.abs(q2) ** 2) * R + mix.real * P
@@ -551,8 +591,8 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         skin or the bound no longer meets ``tol``.
     skin : float
         Distance (m) the particles may move before this model's plan is stale: pairs up to
-        the neighbour radius plus twice the skin are enumerated, so that the packing bound
-        on the pairs left out stays valid.
+        the neighbour radius plus twice the skin are enumerated, so that the bound on the
+        pairs left out (recomputed at each evaluation) covers every pair not listed.
 
     Returns
     -------
@@ -665,10 +705,16 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     if plan is not None:
         rc, span = plan["rc"], plan["span"]
     else:
-        while rc < span and (
-            _tail(prep, rc) > share["neglected"] / 2 or three_tail(rc) > share["three-body"] / 4
-        ):
-            rc *= 1.5
+        # the least rc of the ladder rc0 1.5^k whose tails fit, searched from the top down: the
+        # cell sums cost least at large rc, and the search stops at the first that does not fit
+        ladder = [rc]
+        while ladder[-1] < span:
+            ladder.append(ladder[-1] * 1.5)
+        rc = ladder[-1]
+        for trial in reversed(ladder[:-1]):
+            if _tail(prep, trial) > share["neglected"] / 2 or three_tail(trial) > share["three-body"] / 4:
+                break
+            rc = trial
     tail = 0.0 if rc >= span else _tail(prep, rc)
     if plan is not None:
         ij = plan["ij"]
@@ -683,13 +729,18 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     r, theta = np.abs(d), np.angle(d)
     a_pair = np.maximum(prep.a[i_idx], prep.a[j_idx])
     law = prep.ok[i_idx] & prep.ok[j_idx] & np.isclose(prep.a[i_idx], prep.a[j_idx], rtol=1e-12)
-    bound = _neglect_bound(r, a_pair, qe[i_idx], qe[j_idx])
     far = r >= _NEGLECT_MIN * a_pair
     if plan is not None:
         neglected = plan["neglected"]
         if np.any(neglected & ~far):
             raise StalePlan("a neglected pair came closer than its bound holds")
-    else:
+    # the neglect bound where it is used: the far pairs (the neglected ones with a plan)
+    candidates = neglected if plan is not None else far
+    bound = np.full(len(r), np.inf)
+    bound[candidates] = _neglect_bound(
+        r[candidates], a_pair[candidates], qe[i_idx[candidates]], qe[j_idx[candidates]]
+    )
+    if plan is None:
         # neglect the smallest bounds first until half the neglect share is used
         order = np.argsort(np.where(far, bound, np.inf))
         cum = np.cumsum(bound[order])
@@ -714,6 +765,31 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     must = ~neglected & ~law
     g_tail = 0.0 if rc >= span else float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
     groups, chosen = [], None
+    # the hop gains between the particles (and the post), built once for every bound that uses them
+    graphs = {}
+
+    def pair_graph(with_post):
+        if with_post not in graphs:
+            if with_post:
+                c = complex(*iface.centre) / ell
+                graphs[True] = post_reflection.graph(
+                    prep.a, i_idx, j_idx, r, np.abs(prep.z - c), iface.Rm / ell, iface.Rring / ell
+                )
+            elif isinstance(iface, Micropost) and pair_graph(True) is not False:
+                graphs[False] = pair_graph(True)  # its particle block
+            else:
+                graphs[False] = post_reflection.graph(prep.a, i_idx, j_idx, r)
+        return graphs[with_post]
+
+    # each particle's sum of (a_max / r)^4 over the pairs not listed, for the reflections' bounds
+    tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
+
+    def three_rest():
+        t_tail = min(prep.a.max() / rc, 0.25)
+        return three_body.rest_bound(
+            prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=t_tail, built=pair_graph(False)
+        )
+
     # free circles of one kind far enough apart: the three-body term computed, the rest bounded
     three = None
     if plan is not None:
@@ -721,10 +797,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             raise StalePlan("a pair outside the pair law")
         groups, chosen = plan["groups"], plan["chosen"]
         if plan["three"] is not None:
-            tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
-            rest = three_body.rest_bound(
-                prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=min(prep.a.max() / rc, 0.25)
-            )
+            rest = three_rest()
             near = plan["three"]["near"]  # the pairs whose triples are computed
             three = {
                 **plan["three"],
@@ -732,26 +805,25 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
                 "uncomputed": three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail),
             }
     elif prep.ok.all() and not must.any() and n > 2:
-        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
-        rest = three_body.rest_bound(
-            prep.a, qe, i_idx, j_idx, r, tail_row, t_tail=min(prep.a.max() / rc, 0.25)
-        )
+        rest = three_rest()
         # the triples computed: both pairs closer than r3, grown until the others' bound fits
-        r3 = 8 * prep.a.max()
-        while True:
+        ladder = [8 * prep.a.max()]
+        while ladder[-1] < rc:
+            ladder.append(ladder[-1] * 1.5)
+        masks = []
+        for r3 in ladder:  # the radii whose triples fit in memory
             near = r < r3
             deg = np.bincount(np.concatenate([i_idx[near], j_idx[near]]), minlength=n)
             if np.sum(deg * (deg - 1) // 2) > _MAX_TRIPLES:
                 break
-            uncomputed = three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail)
+            masks.append(near)
+        bounds = three_body.leading_bounds(prep.a, qe, i_idx, j_idx, r, masks, g_tail)
+        for r3, near, uncomputed in zip(ladder, masks, bounds, strict=False):
             if rest + uncomputed <= share["three-body"] * 0.9:  # the modes' tail comes on top
                 tri = three_body.triples(n, i_idx[near], j_idx[near])
                 three = {"triples": tri, "rest": rest, "uncomputed": uncomputed, "radius": r3, "near": near}
                 chosen = "none: the three-body term is computed"
                 break
-            if r3 >= rc:
-                break
-            r3 *= 1.5
     for radius in () if (three is not None or plan is not None) else (None, *_CLUSTER_RADII, math.inf):
         if radius is None:
             edges = must
@@ -767,13 +839,12 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             break
     # the post: its reflection computed where the particles are free circles that need no
     # cluster, else particles whose reflection bound does not fit are solved with it
-    post, graph = None, None
+    post = None
     post_planned = plan is None or plan["post"]
     if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any() and post_planned:
         c = complex(*iface.centre) / ell
         Rm, Rring = iface.Rm / ell, iface.Rring / ell
-        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
-        graph = post_reflection.graph(prep.a, i_idx, j_idx, r, np.abs(prep.z - c), Rm, Rring)
+        graph = pair_graph(True)
         rest_p = post_reflection.rest_bound(
             prep.a,
             qe,
@@ -810,20 +881,18 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         # the pairs closer than r_hi (on the log host), the rest of their interactions bounded
         c = complex(*iface.centre) / ell
         s_post = iface.Rm * math.tan(iface.psi) / ell
-        tail_row = 0.0 if rc >= span else prep.a.max() ** 4 * _packing(prep, rc, 4)
         L_post = np.abs(prep.z - c)
         args = (prep.a, prep.Q - prep.Qhost, qe, i_idx, j_idx, r, prep.z, c, s_post, iface.Rm / ell)
         kw = {"tail_row": tail_row, "t_tail": min(prep.a.max() / rc, 0.25)}
-        if graph is None:
-            graph = post_reflection.graph(prep.a, i_idx, j_idx, r, L_post, iface.Rm / ell, iface.Rring / ell)
-        kw["built"] = graph
+        kw["built"] = pair_graph(True)
         best = (math.inf, None)
         radii = (0.0,) if math.isfinite(iface.lc) else (0.0, 12.0, 24.0, 48.0, 96.0)
         if plan is not None:
             radii = (plan["host modes radius"],)
-        for r_hi in radii:
-            near = r < r_hi * prep.a.max()
-            b = host_modes.bound(*args, iface.Rring / ell, **kw, computed=near)
+        masks = [r < r_hi * prep.a.max() for r_hi in radii]
+        for r_hi, near, b in zip(
+            radii, masks, host_modes.bounds(*args, iface.Rring / ell, **kw, masks=masks), strict=True
+        ):
             if near.any() and math.isfinite(b):
                 b += host_modes.direct_tail(prep.a, qe, i_idx[near], j_idx[near], r[near], L_post, s_post)
             if b < best[0] or plan is not None:
@@ -856,8 +925,8 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     kept = ~neglected & ~in_cluster
     n_kept = int(kept.sum())
     per = share["pairs"] / max(n_kept, 1)
-    method = np.full(len(r), "neglected", dtype=object)
-    method[in_cluster] = "cluster"
+    method = np.full(len(r), _NEGLECTED, dtype=np.int8)  # codes: see _method_name
+    method[in_cluster] = _CLUSTER
     E, F, T = float(np.sum(E_host)), F_host.copy(), T_host.copy()
     pair_err = 0.0
     remaining = kept.copy()
@@ -868,17 +937,21 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             break
         q1, q2 = qe[i_idx[idx]], qe[j_idx[idx]]
         _, _, _, _, _, e_true = _far_errors(r[idx], a_pair[idx], q1, q2, ordr)
-        fit = idx[e_true <= per]
-        method[fit] = f"series {ordr}"
+        fit = idx[(e_true <= per) & far[idx]]  # the series' error is stated for a / r <= 1/4
+        method[fit] = ordr
         remaining[fit] = False
-    method[remaining] = "exact"
+    method[remaining] = _EXACT
     if plan is not None:
-        if np.any((plan["method"] == "cluster") != in_cluster):
+        if np.any((plan["method"] == _CLUSTER) != in_cluster):
             raise StalePlan("the clusters changed")
         method = plan["method"]
-    for m in sorted(set(method[kept])):
-        idx = np.flatnonzero(kept & (method == m))
-        kind, ordr = ("series", int(m.split()[1])) if m.startswith("series") else ("exact", 0)
+    kept_idx = np.flatnonzero(kept)
+    by_method = kept_idx[np.argsort(method[kept_idx], kind="stable")]
+    codes, starts = np.unique(method[by_method], return_index=True)
+    groups_by_method = np.split(by_method, starts[1:]) if len(by_method) else []
+    for code, idx in zip(codes, groups_by_method, strict=True):
+        m = _method_name(code)
+        kind, ordr = ("series", int(code)) if code > 0 else ("exact", 0)
         i, j = i_idx[idx], j_idx[idx]
         q1, q2 = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
         e, dr, dth, W1, W2, err, errs = _pair_values(kind, ordr, r[idx], a_pair[idx], q1, q2, theta[idx])
@@ -895,9 +968,10 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             dx = 2 * np.real(W * -prep.dQhost[k, 0])
             dy = 2 * np.real(W * -prep.dQhost[k, 1])
             geo = f2 if side == 2 else -f2
-            np.add.at(F, k, geo - (dx + 1j * dy))
+            f = geo - (dx + 1j * dy)
+            F += np.bincount(k, f.real, n) + 1j * np.bincount(k, f.imag, n)
             # torque: dQe/dalpha = -2 i Q
-            np.add.at(T, k, -2 * np.real(W * (-2j) * prep.Q[k]))
+            T += np.bincount(k, -2 * np.real(W * (-2j) * prep.Q[k]), n)
         counts[m] = len(idx)
     spent["pairs"] = pair_err
     if hi is not None:
@@ -1034,6 +1108,16 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             "host modes radius": hi_radius,
             "method": method,
         },
+    )
+
+
+#: the method codes of the listed pairs (a positive code is the far-field series' order)
+_NEGLECTED, _CLUSTER, _EXACT = -2, -1, 0
+
+
+def _method_name(code) -> str:
+    return {_NEGLECTED: "neglected", _CLUSTER: "cluster", _EXACT: "exact"}.get(
+        int(code), f"series {int(code)}"
     )
 
 
