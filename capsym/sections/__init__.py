@@ -31,8 +31,6 @@ OWN = frozenset({"meniscus"})
 #: check, and a listed result that becomes tied must leave the list
 UNTIED = frozenset(
     {
-        "elongated.laplacian",
-        "elongated.far_field",
         "bipolar.fourier",
         "asymptotics.overlap_orders",
         "greens.annulus_green",

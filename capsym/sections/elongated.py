@@ -96,18 +96,46 @@ def laplacian(d: Derivation):
         c * sp.cosh(xi + sp.I * eta),
         rule="elliptic coordinates: x + i y = c cosh(xi + i eta), c the focal half-distance",
     )
-    d.step(sp.expand_complex(c * sp.cosh(xi + sp.I * eta)), X + sp.I * Y, rule="real and imaginary parts")
-    d.step(sp.diff(X, xi) - sp.diff(Y, eta), 0, rule="Cauchy-Riemann: x_xi = y_eta")
-    d.step(sp.diff(X, eta) + sp.diff(Y, xi), 0, rule="Cauchy-Riemann: x_eta = -y_xi (the map is conformal)")
+    d.step(c * sp.cosh(xi + sp.I * eta), X + sp.I * Y, rule="real and imaginary parts")
+    d.step(sp.Derivative(X, xi) - sp.Derivative(Y, eta), 0, rule="Cauchy-Riemann: x_xi = y_eta")
+    d.step(
+        sp.Derivative(X, eta) + sp.Derivative(Y, xi), 0, rule="Cauchy-Riemann: x_eta = -y_xi (the map is conformal)"
+    )
     scale = d.step(
         sp.diff(X, xi) ** 2 + sp.diff(Y, xi) ** 2,
         c**2 * (sp.sinh(xi) ** 2 + sp.sin(eta) ** 2),
         rule="the squared scale factor, equal for xi and eta: |dz/dw|^2",
     )
     f = sp.Function("f")(xi, eta)
-    lap = (sp.Derivative(f, (xi, 2)) + sp.Derivative(f, (eta, 2))) / scale
+    # the chain rule inverted: f_xi = x_xi f_x + y_xi f_y and f_eta = -y_xi f_x + x_xi f_y
+    # (Cauchy-Riemann) give the Cartesian derivatives as operators in (xi, eta)
+    x_xi, y_xi = sp.diff(X, xi), sp.diff(Y, xi)
+    jacobian = x_xi**2 + y_xi**2
+
+    def d_x(g):
+        return (x_xi * sp.Derivative(g, xi) - y_xi * sp.Derivative(g, eta)) / jacobian
+
+    def d_y(g):
+        return (y_xi * sp.Derivative(g, xi) + x_xi * sp.Derivative(g, eta)) / jacobian
+
+    for operator, form, image in (
+        (d_x, "d/dx = (x_xi d_xi - y_xi d_eta) / J", "(1, 0)"),
+        (d_y, "d/dy = (y_xi d_xi + x_xi d_eta) / J", "(0, 1)"),
+    ):
+        d.step(
+            sp.Matrix([operator(X), operator(Y)]),
+            sp.Matrix(sp.sympify(image)),
+            rule=f"{form}, J = x_xi^2 + y_xi^2: it maps (x, y) to {image}, which fixes a first-order operator",
+        )
+    flat = sp.Derivative(f, (xi, 2)) + sp.Derivative(f, (eta, 2))
     d.step(
-        _flat_laplacian(_mode(m)),
+        d_x(d_x(f)) + d_y(d_y(f)),
+        flat / jacobian,
+        rule="f_xx + f_yy by the chain rule: the first-order terms cancel, as x_xi and y_xi are harmonic",
+    )
+    lap = d.step(flat / jacobian, flat / scale, rule="J is the squared scale factor")
+    d.step(
+        flat.subs(f, _mode(m)),
         0,
         rule="the decaying modes e^{-m xi} cos(m eta) (and sin) are harmonic in (xi, eta), hence in (x, y)",
     )
@@ -257,6 +285,16 @@ def far_field(d: Derivation):
         rule="times H e^{2 xi_0}, e^{xi_0} = (a + b)/c: the coefficient q_m of Re[1/z^{2m}]",
     )
     field = sum(far_coefficient(k) * sp.cos(2 * k * PHI) / R ** (2 * k) for k in range(1, 3))
+    inverse = (sp.cos(PHI) - sp.I * sp.sin(PHI)) / R  # 1/z, z = r e^{i phi}
+    polar = sum(
+        H * coefficient.subs(m, k) * (inverse ** (2 * k) + sp.conjugate(inverse) ** (2 * k)) / 2 for k in (1, 2)
+    )
+    d.step(
+        field,
+        polar.subs(sp.exp(2 * xi0), ((A + b) / c) ** 2).subs(c, sp.sqrt(A**2 - b**2)),
+        rule="h = Re[H e^{2 xi_0} e^{-2w}] (elongated.exterior_solution) with the series above, term by term: "
+        "Re[1/z^{2k}] = cos(2k phi) / r^{2k}; the terms k = 1, 2 (to O(r^-6))",
+    )
     d.step(
         far_coefficient(1).subs(b, A),
         H * A**2,
