@@ -99,7 +99,9 @@ def laplacian(d: Derivation):
     d.step(c * sp.cosh(xi + sp.I * eta), X + sp.I * Y, rule="real and imaginary parts")
     d.step(sp.Derivative(X, xi) - sp.Derivative(Y, eta), 0, rule="Cauchy-Riemann: x_xi = y_eta")
     d.step(
-        sp.Derivative(X, eta) + sp.Derivative(Y, xi), 0, rule="Cauchy-Riemann: x_eta = -y_xi (the map is conformal)"
+        sp.Derivative(X, eta) + sp.Derivative(Y, xi),
+        0,
+        rule="Cauchy-Riemann: x_eta = -y_xi (the map is conformal)",
     )
     scale = d.step(
         sp.diff(X, xi) ** 2 + sp.diff(Y, xi) ** 2,
@@ -287,7 +289,8 @@ def far_field(d: Derivation):
     field = sum(far_coefficient(k) * sp.cos(2 * k * PHI) / R ** (2 * k) for k in range(1, 3))
     inverse = (sp.cos(PHI) - sp.I * sp.sin(PHI)) / R  # 1/z, z = r e^{i phi}
     polar = sum(
-        H * coefficient.subs(m, k) * (inverse ** (2 * k) + sp.conjugate(inverse) ** (2 * k)) / 2 for k in (1, 2)
+        H * coefficient.subs(m, k) * (inverse ** (2 * k) + sp.conjugate(inverse) ** (2 * k)) / 2
+        for k in (1, 2)
     )
     d.step(
         field,
