@@ -221,6 +221,24 @@ def fourier(d: Derivation):
         by=Check.SERIES,
         order=(t, _ORDER),
     )
+    # every m: the coefficients obey the recurrence the rational form gives, which with the first
+    # coefficients (checked above to t^9) fixes them all
+    for relation, coefficient, recurrence, what in (
+        ("(1 - q t) e^{i phi_2} = t - q", c_coefficient, q * c_coefficient(m - 1), "C_m - q C_{m-1}, m >= 2"),
+        (
+            "(1 - q t)^2 e^{2 i phi_2} = (t - q)^2",
+            b_coefficient,
+            2 * q * b_coefficient(m - 1) - q**2 * b_coefficient(m - 2),
+            "B_m - 2 q B_{m-1} + q^2 B_{m-2}, m >= 3",
+        ),
+    ):
+        d.step(
+            coefficient(m),
+            recurrence,
+            rule=f"{relation} (bipolar.contact_lines): the coefficient of t^m on the left, {what}, is zero, "
+            "as on the right; the closed form obeys this recurrence, so with the first coefficients (above) it "
+            "is every coefficient",
+        )
     for name, coefficient, value in (("B", b_coefficient, 2), ("C", c_coefficient, 1)):
         d.step(
             _geometric_sum(m * coefficient(m) ** 2),
