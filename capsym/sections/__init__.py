@@ -36,9 +36,6 @@ UNTIED = frozenset(
         "greens.image_split",
         "greens.representation",
         "repulsion.normalisation",
-        # its two branches equal -gamma pi a^2 (1 - |cos theta_0|)^2, which the identity checker
-        # cannot decide, and a printed comparison may not rest on a numeric spot check
-        "planar.trapping_energy",
     }
 )
 

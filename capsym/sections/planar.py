@@ -302,27 +302,35 @@ def trapping_energy(d: Derivation):
     vapour = d.use("planar.trapping_from_vapour").rhs
     tensions = d.use("planar.young").rhs
     d.step(
-        ((gamma_SL - gamma_SV) * 4 * sp.pi * A**2).subs(gamma_SV, gamma_SL + tensions),
+        sp.Subs((gamma_SL - gamma_SV) * 4 * sp.pi * A**2, gamma_SV, gamma_SL + tensions),
         -4 * sp.pi * A**2 * GAMMA * sp.cos(theta0),
         rule="E_1(liquid) - E_1(vapour) by Young's equation: the sphere starts in the liquid when cos theta_0 >= 0",
     )
     c, s = sp.Symbol("c", nonnegative=True), sp.Symbol("s", nonnegative=True)
-    result = -GAMMA * sp.pi * A**2 * (1 - sp.Abs(sp.cos(theta0))) ** 2
     liquid = d.step(
         liquid, -GAMMA * sp.pi * A**2 * (1 - sp.cos(theta0)) ** 2, rule="from the half-angle form"
     )
     vapour = d.step(
         vapour, -GAMMA * sp.pi * A**2 * (1 + sp.cos(theta0)) ** 2, rule="from the half-angle form"
     )
+    # the phase that wets the sphere better is chosen by the sign of cos theta_0
+    u = sp.Symbol("u", real=True)
+    signed = -GAMMA * sp.pi * A**2 * (1 - sp.sign(u) * u) ** 2
     d.step(
+        sp.Subs(signed, u, c),
         liquid.subs(sp.cos(theta0), c),
-        result.subs(sp.cos(theta0), c),
-        rule="cos theta_0 = c >= 0: from the liquid",
+        rule="cos theta_0 = c >= 0 (sign 1, or 0 at c = 0): the energy from the liquid",
     )
     d.step(
+        sp.Subs(signed, u, -s),
         vapour.subs(sp.cos(theta0), -s),
-        result.subs(sp.cos(theta0), -s),
-        rule="cos theta_0 = -s <= 0: from the vapour",
+        rule="cos theta_0 = -s <= 0 (sign -1, or 0 at s = 0): the energy from the vapour",
+    )
+    result = -GAMMA * sp.pi * A**2 * (1 - sp.Abs(sp.cos(theta0))) ** 2
+    d.step(
+        result,
+        signed.subs(u, sp.cos(theta0)),
+        rule="both branches in one: |cos theta_0| = sign(cos theta_0) cos theta_0",
     )
     return d.result(
         dE,
