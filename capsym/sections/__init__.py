@@ -31,7 +31,6 @@ OWN = frozenset({"meniscus"})
 #: check, and a listed result that becomes tied must leave the list
 UNTIED = frozenset(
     {
-        "asymptotics.overlap_orders",
         "greens.annulus_green",
         "greens.image_split",
         "greens.representation",

@@ -612,6 +612,14 @@ def overlap_orders(d: Derivation):
         by=Check.SERIES,
         order=(s, 4),
     )
+    taylor = sp.Matrix(
+        [sp.Subs(sp.Derivative(host_xy.subs(R, s * R), (s, k)), s, 0) / sp.factorial(k) for k in range(4)]
+    )
+    terms = d.step(
+        taylor,
+        terms,
+        rule="term by term: h_{c,k} is the host's term of degree k in r, (1/k!) d^k/ds^k h_host(s r) at s = 0",
+    )
     return d.result(
         sp.Symbol(r"(h_{c,0}, h_{c,1}, h_{c,2}, h_{c,3})"),
         terms,
