@@ -24,7 +24,10 @@ Ladder per pair, each with its error bound:
   from the exact far-field series (all terms of one sign, so the leading terms
   12 pi a^4 |h1 h2| / r^4 and 18 pi a^8 (h1^2 + h2^2) / r^8 times the safety factor of the
   next terms); pairs beyond the neighbour radius are bounded together by sums of r^-p over
-  the centres beyond it (``capsym.scene.tail_sums``: cell sums of where they are);
+  the centres beyond it (``capsym.scene.tail_sums``: cell sums of where they are); where
+  every particle is a free circle of one radius, those pairs' leading term
+  -12 pi a^4 Re(conj(Q1 Q2) / d^4) is summed over all of them (``capsym.scene.far_sums``,
+  direct or by the FMM) and only the r^-8 and r^-12 remainders are bounded;
 - the far-field series at the lowest order whose error (``capsym.bipolar.far_field``) fits;
 - the exact pair (``capsym.pair``);
 - a cluster solve (``capsym.meniscus.solve``) for particles that are not free circles with
@@ -64,7 +67,7 @@ from capsym import pair as pairs
 from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.meniscus.heights import Constant, Undulation, _Sum
-from capsym.scene import gradient_bounds, host_modes, post_reflection, tail_sums, three_body
+from capsym.scene import far_sums, gradient_bounds, host_modes, post_reflection, tail_sums, three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
 __all__ = ["Model", "StalePlan", "compile"]
@@ -84,7 +87,7 @@ _MAX_TRIPLES = 2_000_000
 #: scenes up to this many particles enumerate every pair
 _ALL_PAIRS = 64
 #: the powers of the tail sums the bounds use (``_packing``)
-_POWERS = (4, 5, 8, 9)
+_POWERS = (4, 5, 8, 9, 12, 13)
 
 
 def _quadrupole(p: Particle):
@@ -360,9 +363,11 @@ def _neglect_bound(r, a, q1, q2):
     return (q1**2 + q2**2) * (np.abs(R) + eR) + q1 * q2 * (np.abs(P) + eP)
 
 
-def _tail(prep: _Prep, rc: float) -> float:
+def _tail(prep: _Prep, rc: float, far: bool = False) -> float:
     """Bound on all pairs farther apart than rc (not enumerated), from sums of r^-p over the
-    centres beyond rc (``_packing``).
+    centres beyond rc (``_packing``); with ``far``, on what they leave beyond the leading term
+    that ``capsym.scene.far_sums`` sums over them (the r^-8 self part and the pair part's
+    r^-12 remainder).
 
     Footprints hold disjoint disks of radius ``inner`` about their centres, so the centres
     beyond rc number at most (area) / (pi inner^2) per area, and sum_j r^-p over them is at
@@ -381,9 +386,11 @@ def _tail(prep: _Prep, rc: float) -> float:
     e = np.array([rc])
     R, P, eR, eP = _far_RP(e, np.array([amax]), bipolar.SERIES_ORDER)
     # R(r) <= R(rc) (rc/r)^8 and |P(r)| <= |P(rc)| (rc/r)^4 (one-signed series in (a/r)^2)
-    per = 2 * q.sum() * qmax * (R[0] + eR[0]) * rc**8 * packing(8) + q.sum() * qmax * (
-        abs(P[0]) + eP[0]
-    ) * rc**4 * packing(4)
+    if far:  # the pair part beyond its leading term: <= P~(rc) (rc/r)^12
+        pair = far_sums.remainder(rc, amax)[0] * rc**12 * packing(12)
+    else:
+        pair = (abs(P[0]) + eP[0]) * rc**4 * packing(4)
+    per = 2 * q.sum() * qmax * (R[0] + eR[0]) * rc**8 * packing(8) + q.sum() * qmax * pair
     return float(per / 2 * 2)  # each pair counted twice, the self part for both members
 
 
@@ -690,17 +697,31 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         spent["host"] = host_err
     post_b = _post_bounds(prep, iface, ell) if isinstance(iface, Micropost) else np.zeros(n)
 
+    # free circles of one radius: the pairs not listed keep their leading term (far_sums)
+    far_mode = bool(prep.ok.all() and np.allclose(prep.a, prep.a[0], rtol=1e-12)) if n else False
     # neighbour radius: the tail of unenumerated pairs within half the neglect share
     span = float(np.ptp(prep.z.real) + np.ptp(prep.z.imag)) + 2 * prep.a.max() + 1
     rc = max(_NEGLECT_MIN * prep.a.max(), 2.5 * prep.a.max())
     if n <= _ALL_PAIRS:
         rc = span  # few particles: every pair is enumerated, nothing is left to the packing bound
 
+    g_each = None
+
     def three_tail(rc):
-        # the unenumerated part of every g_i: 72 pi sum a^4 ((g + t)^2 - g^2) <= 72 pi a^4 N t (2 g_max + t)
+        # the unenumerated part of every g_i = sum_j |Q_j| a_j^2 / r_ij^4:
+        # 72 pi sum_i a_i^4 ((g_i + t)^2 - g_i^2) <= 72 pi a_max^4 t sum_i (2 g_i + t)
+        nonlocal g_each
+        if g_each is None:  # each g_i: the pairs within 8 sizes from the tree, the rest by cells
+            r_g = 8 * prep.a.max()
+            w = qe * prep.a**2
+            pairs = tree.query_pairs(r_g, output_type="ndarray")
+            g_each = tail_sums.beyond(prep.z, r_g, [4], weights=w, each=True)[4]
+            if len(pairs):
+                i, j = pairs.T
+                r4 = np.abs(prep.z[j] - prep.z[i]) ** -4
+                g_each = g_each + np.bincount(i, w[j] * r4, n) + np.bincount(j, w[i] * r4, n)
         t = float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
-        g_max = float(qe.max() * prep.a.max() ** 2 * _packing(prep, 2 * prep.a.max() + prep.inner.min(), 4))
-        return _THREE_BODY * prep.a.max() ** 4 * n * t * (2 * g_max + t)
+        return _THREE_BODY * prep.a.max() ** 4 * t * float(np.sum(2 * g_each + t))
 
     if plan is not None:
         rc, span = plan["rc"], plan["span"]
@@ -712,10 +733,13 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             ladder.append(ladder[-1] * 1.5)
         rc = ladder[-1]
         for trial in reversed(ladder[:-1]):
-            if _tail(prep, trial) > share["neglected"] / 2 or three_tail(trial) > share["three-body"] / 4:
+            if (
+                _tail(prep, trial, far_mode) > share["neglected"] / 2
+                or three_tail(trial) > share["three-body"] / 4
+            ):
                 break
             rc = trial
-    tail = 0.0 if rc >= span else _tail(prep, rc)
+    tail = 0.0 if rc >= span else _tail(prep, rc, far_mode)
     if plan is not None:
         ij = plan["ij"]
     elif n <= 1:
@@ -757,7 +781,14 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     fb_tail, tb_tail = (np.zeros(n), np.zeros(n))
     if tail > 0:
         fb_tail, tb_tail = gradient_bounds.tail(
-            n, rc, prep.a.max(), qe, qa, dq, lambda p: _packing(prep, rc, p)
+            n,
+            rc,
+            prep.a.max(),
+            qe,
+            qa,
+            dq,
+            lambda p: _packing(prep, rc, p),
+            pair_rest=far_sums.remainder(rc, prep.a.max()) if far_mode else None,
         )
     fb_pairs, tb_pairs = np.zeros(n), np.zeros(n)
 
@@ -973,6 +1004,23 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             # torque: dQe/dalpha = -2 i Q
             T += np.bincount(k, -2 * np.real(W * (-2j) * prep.Q[k]), n)
         counts[m] = len(idx)
+    if far_mode and rc < span:
+        # the pairs not listed: their leading term summed (far_sums), the rest in ``tail``
+        cq = np.conj(prep.Q - prep.Qhost) * prep.a**2
+        phi4, phi5, e4, e5 = far_sums.leading_sums(prep.z, cq, i_idx, j_idx, rc)
+        W = -6 * math.pi * prep.a**2 * np.conj(phi4)
+        E += far_sums.pair_energy(cq, phi4)
+        F -= (
+            np.conj(48 * math.pi * cq * phi5)
+            + 2 * np.real(W * -prep.dQhost[:, 0])
+            + 2j * np.real(W * -prep.dQhost[:, 1])
+        )
+        T -= 2 * np.real(W * (-2j) * prep.Q)
+        pair_err += float(6 * math.pi * np.sum(np.abs(cq) * e4))
+        eW = 6 * math.pi * prep.a**2 * e4
+        fb_pairs += 48 * math.pi * np.abs(cq) * e5 + 2 * eW * dq
+        tb_pairs += 4 * eW * np.abs(prep.Q)
+        counts["far pairs (leading term summed)"] = n * (n - 1) // 2 - len(r)
     spent["pairs"] = pair_err
     if hi is not None:
         c, s_post, near = hi

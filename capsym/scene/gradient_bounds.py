@@ -120,12 +120,14 @@ def neglected(n, i, j, r, a, qe, qa, dq):
     return _accumulate(n, i, j, r, qe, qa, dq, R, P, dR, dP)
 
 
-def tail(n, rc, amax, qe, qa, dq, packing):
+def tail(n, rc, amax, qe, qa, dq, packing, pair_rest=None):
     """Bounds on each particle's force and torque from every pair beyond rc (not listed).
 
     ``packing(p)`` bounds sum_j r_j^-p over the centres beyond rc.  With kappa = rc |f'(rc)| / f(rc)
     (an upper bound of r |f'| / f for r >= rc), |R'| <= kappa_R R(rc) rc^8 / r^9 and
-    |P'| <= kappa_P |P(rc)| rc^4 / r^5.
+    |P'| <= kappa_P |P(rc)| rc^4 / r^5.  ``pair_rest = (P~, kappa)``
+    (``capsym.scene.far_sums.remainder``): the pair part's leading term is summed over these
+    pairs, and only its remainder, <= P~ (rc/r)^12, is bounded.
     """
     e, am = np.array([rc]), np.array([amax])
     R, P, dR, dP = (float(v[0]) for v in _slopes(e, am))
@@ -134,7 +136,11 @@ def tail(n, rc, amax, qe, qa, dq, packing):
     kP = rc * dP / Pl if Pl > 0 else np.inf
     qm = float(qe.max())
     sR8, sR9 = R * rc**8 * packing(8), R * rc**8 * packing(9)
-    sP4, sP5 = P * rc**4 * packing(4), P * rc**4 * packing(5)
+    if pair_rest is None:
+        sP4, sP5 = P * rc**4 * packing(4), P * rc**4 * packing(5)
+    else:
+        P, kP = pair_rest
+        sP4, sP5 = P * rc**12 * packing(12), P * rc**12 * packing(13)
     geo = 2 * qm**2 * kR * sR9 + qm**2 * (kP + 4) * sP5
     W = qm * sR8 + qm * sP4 / 2
     fb = geo + 2 * W * dq

@@ -11,7 +11,8 @@ when it is farther than rc, box_C the bounding box of C's centres, so
 
 k_i the centres j != i within rc of z_i (counted with scipy's cKDTree): each of them, and z_i
 itself, lies in a cell whose box is within rc, so its term is exactly rc^-p and is removed
-(as the exact count (centres of the cells within rc) - 1 - k_i times rc^-p: no cancellation).
+(as the exact count (centres of the cells within rc) - 1 - k_i times rc^-p: no cancellation;
+with weights w_j, the weights instead of the counts, and 8 eps of the cells' for rounding).
 What is left over-counts the centres beyond rc in cells that reach inside rc: measured at
 rc from 0.2 to 2.5 mean spacings, within 1.25x of the sum for a uniform crowd (p = 4 to 12),
 2.7x for a lattice or a line at p = 12 (``tests/test_scene_tail_sums.py``).  Cost: N times
@@ -27,8 +28,9 @@ __all__ = ["beyond"]
 _BLOCK = 512
 
 
-def beyond(z, rc: float, powers) -> dict:
-    """{p: max over i of a bound on sum_{j: abs(z_j - z_i) > rc} abs(z_j - z_i)^-p}.
+def beyond(z, rc: float, powers, *, weights=None, each: bool = False) -> dict:
+    """{p: max over i of a bound on sum_{j: abs(z_j - z_i) > rc} w_j abs(z_j - z_i)^-p}
+    (w_j = 1 unless ``weights``; with ``each``, the bound for every i, an (N,) array).
 
     Parameters
     ----------
@@ -38,6 +40,8 @@ def beyond(z, rc: float, powers) -> dict:
         The radius beyond which the centres are summed (> 0).
     powers : iterable of int
         The exponents p (> 2, so that the sums stay finite as the crowd grows).
+    weights : (N,) float >= 0, optional
+    each : bool
 
     Examples
     --------
@@ -53,15 +57,18 @@ def beyond(z, rc: float, powers) -> dict:
     powers = [float(p) for p in powers]
     if any(p != int(p) or p <= 2 for p in powers):
         raise ValueError(f"powers: expected integers > 2; got {powers!r}")
+    w = np.ones(len(z)) if weights is None else np.asarray(weights, float)
+    if w.shape != z.shape or np.any(~(w >= 0)):
+        raise ValueError("weights: expected one number >= 0 per centre")
     if len(z) < 2:
-        return dict.fromkeys(powers, 0.0)
+        return {p: np.zeros(len(z)) if each else 0.0 for p in powers}
     x, y = z.real, z.imag
     h = rc / 4
     ix = np.floor((x - x.min()) / h).astype(np.int64)
     iy = np.floor((y - y.min()) / h).astype(np.int64)
     _, cell, count = np.unique(ix * (iy.max() + 1) + iy, return_inverse=True, return_counts=True)
-    count = count.astype(float)
     m = len(count)
+    count = np.bincount(cell, w, m)  # each cell's weight
     x0, x1 = np.full(m, np.inf), np.full(m, -np.inf)
     y0, y1 = np.full(m, np.inf), np.full(m, -np.inf)
     np.minimum.at(x0, cell, x)
@@ -71,24 +78,33 @@ def beyond(z, rc: float, powers) -> dict:
     from scipy.spatial import cKDTree
 
     xy = np.column_stack([x, y])
-    near = cKDTree(xy).query_ball_point(xy, rc, return_length=True).astype(float)  # z_i included
-    best = dict.fromkeys(powers, 0.0)
+    tree = cKDTree(xy)
+    if weights is None:
+        near = tree.query_ball_point(xy, rc, return_length=True).astype(float)  # z_i included
+    else:  # the weight within rc of each centre, z_i's own included
+        pairs = tree.query_pairs(rc, output_type="ndarray")
+        near = (
+            w
+            + np.bincount(pairs[:, 0], w[pairs[:, 1]], len(z))
+            + np.bincount(pairs[:, 1], w[pairs[:, 0]], len(z))
+        )
+    best = {p: np.zeros(len(z)) for p in powers}
     for start in range(0, len(z), _BLOCK):
         xs, ys = x[start : start + _BLOCK, None], y[start : start + _BLOCK, None]
         dx = np.maximum(np.maximum(x0 - xs, xs - x1), 0.0)
         dy = np.maximum(np.maximum(y0 - ys, ys - y1), 0.0)
         d2 = dx * dx + dy * dy
-        inside = d2 < rc * rc
+        inside = d2 <= rc * rc  # every centre within rc lies in such a cell
         # the centres of the cells that reach inside rc, less those within rc: an exact count
-        extra = inside.astype(float) @ count - near[start : start + _BLOCK]
+        held = inside.astype(float) @ count
+        extra = np.maximum(held - near[start : start + _BLOCK], 0.0) + 8 * np.finfo(float).eps * held
         inv2 = np.where(inside, 0.0, 1 / np.maximum(d2, rc * rc))  # the other cells, each at its box
         inv = {2.0: inv2}
         for p in powers:
             if p not in inv:  # even powers by squaring, odd ones with one square root
                 k = int(p) // 2
                 inv[p] = inv2**k if p == 2 * k else inv2**k * np.sqrt(inv2)
-            s = inv[p] @ count + extra * rc**-p
-            best[p] = max(best[p], float(s.max()))
+            best[p][start : start + _BLOCK] = inv[p] @ count + extra * rc**-p
     # the rounding of m positive terms: at most 2 (m + 2) eps of the sum
     grow = 1 + 2 * (m + 2) * np.finfo(float).eps
-    return {p: v * grow for p, v in best.items()}
+    return {p: v * grow if each else float(v.max()) * grow for p, v in best.items()}
