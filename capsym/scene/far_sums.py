@@ -165,9 +165,10 @@ def _fmm(z, c, i_idx, j_idx, rc):
 
 
 def remainder(rc: float, a: float):
-    """(P~, kappa): bounds at r = rc >= 4a on |P(r) + 12 pi (a/r)^4|, the pair part beyond its
-    leading term, and on r |P~'| / P~, which falls with r (P~ = sum_{k >= 6} |p_k| (a/r)^(2k) is
-    one-signed), so that |P~(r)| <= P~ (rc/r)^12 and |P~'(r)| <= kappa P~ rc^12 / r^13 beyond rc.
+    """(P~, kappa): bounds at r = rc >= 4a on abs(P(r) + 12 pi (a/r)^4), the pair part beyond its
+    leading term, and on r abs(P~') / P~, which falls with r (P~ = sum_{k >= 6} abs(p_k) (a/r)^(2k)
+    is one-signed), so that abs(P~(r)) <= P~ (rc/r)^12 and abs(P~'(r)) <= kappa P~ rc^12 / r^13
+    beyond rc.
 
     The derived coefficients to (a/r)^26, then, as ``bipolar.far_field`` bounds its own
     truncation, twice the geometric tail with ratio 4 x (x = (a/r)^2)."""
