@@ -51,10 +51,10 @@ def explain(model, as_dict: bool = False):
         rows.append(f"  {k:<58} {v['force (N)']:.3e}     {v['torque (N m)']:.3e}")
     rows += ["", "pairs"]
     for k, v in data["pairs"].items():
-        rows.append(f"  {k:<28} {v}")
+        rows.append(f"  {k:<32} {v}")
     rows += ["", "host"]
     for k, v in data["host"].items():
-        rows.append(f"  {k:<28} {v}")
+        rows.append(f"  {k:<32} {v}")
     if data["clusters"]:
         rows += ["", "cluster solves (capsym.meniscus.solve)"]
         for c in data["clusters"]:
