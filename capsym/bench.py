@@ -47,32 +47,53 @@ def _timed(argv, env, cwd=None) -> tuple[float, float, str]:
     return wall, cpu, out
 
 
+#: the README's test command, less the cache provider (so that nothing is recalled from an
+#: earlier run): every core, the tests of a group in one worker
+TEST_COMMAND = ["-m", "pytest", "-q", "-n", "auto", "-p", "no:cacheprovider"]
+
+
 def check_speed() -> str:
-    """`capsym check` cold (empty caches) and warm (caches filled), with the checks and results
-    each recalled, and the test suite's time where capsym runs from a source checkout."""
+    """`capsym check` cold (empty caches, on every core, and in one process) and warm (caches
+    filled), with the checks and results each recalled, and the test suite's time where
+    capsym runs from a source checkout."""
     from pathlib import Path
 
+    from capsym.cli import _default_jobs
+
     rows = []
-    with tempfile.TemporaryDirectory() as cache:
-        env = {**os.environ, "XDG_CACHE_HOME": cache}
-        for label in ("cold", "warm"):
-            wall, cpu, out = _timed([sys.executable, "-m", "capsym.cli", "check"], env)
-            lines = out.strip().splitlines()
-            summary = next((x for x in lines if " results derived, " in x), "")
-            counts = next((x for x in lines if x.startswith("checks: ")), "")
-            rows.append([f"`capsym check`, {label}", f"{wall:.1f} s", f"{cpu:.1f} s", f"{summary} {counts}"])
+    jobs = _default_jobs()
+    runs = [[("cold", jobs), ("warm", jobs)]]  # each list in fresh caches, in turn
+    if jobs > 1:
+        runs.append([("cold, one process", 1)])
+    for caches in runs:
+        with tempfile.TemporaryDirectory() as cache:
+            env = {**os.environ, "XDG_CACHE_HOME": cache}
+            for label, n in caches:
+                argv = [sys.executable, "-m", "capsym.cli", "check", "--jobs", str(n)]
+                wall, cpu, out = _timed(argv, env)
+                lines = out.strip().splitlines()
+                summary = next((x for x in lines if " results derived, " in x), "")
+                counts = next((x for x in lines if x.startswith("checks: ")), "")
+                rows.append(
+                    [
+                        f"`capsym check --jobs {n}`, {label}",
+                        f"{wall:.1f} s",
+                        f"{cpu:.1f} s",
+                        f"{summary} {counts}",
+                    ]
+                )
     root = Path(__file__).resolve().parents[1]
     if (root / "tests").is_dir() and (root / "pyproject.toml").exists():
         env = {**os.environ, "PYTHONPATH": str(root)}
         with tempfile.TemporaryDirectory() as cache:
             env["XDG_CACHE_HOME"] = cache  # nothing recalled from the user's caches
-            wall, cpu, out = _timed(
-                [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"], env, cwd=root
-            )
+            wall, cpu, out = _timed([sys.executable, *TEST_COMMAND], env, cwd=root)
         last = out.strip().splitlines()[-1] if out.strip() else ""
-        rows.append(["`python -m pytest` (cold caches)", f"{wall:.1f} s", f"{cpu:.1f} s", last.strip("= ")])
+        rows.append(
+            ["`python -m pytest -n auto` (cold caches)", f"{wall:.1f} s", f"{cpu:.1f} s", last.strip("= ")]
+        )
     else:
-        rows.append(["`python -m pytest`", "-", "-", "no source checkout (tests/ not found)"])
+        rows.append(["`python -m pytest -n auto`", "-", "-", "no source checkout (tests/ not found)"])
     return _table(["run", "wall time", "CPU time", "what it did"], rows)
 
 

@@ -111,29 +111,32 @@ def _session(use_cache: bool):
     return Session(default_cache_path() if use_cache else None)
 
 
-def _derive_all(session, progress: bool):
-    """Derive every result; returns (rows, failures), rows in registry order."""
+def _derive_all(session, progress: bool, jobs: int = 1):
+    """Derive every result, in up to ``jobs`` processes; returns (rows, failures), rows in
+    registry order."""
     from capsym.engine import entries
-    from capsym.engine.derivation import StepError, VerdictError
+    from capsym.engine.parallel import derive_many
 
     todo = entries()
-    rows, failures = [], []
-    for i, entry in enumerate(todo, 1):
+    done = iter(range(1, len(todo) + 1))
+
+    def show(key, seconds, error):
         if progress:
-            print(f"[{i:>3}/{len(todo)}] {entry.key} ...", end=" ", file=sys.stderr, flush=True)
-        start = time.perf_counter()
-        try:
-            result = session.derive(entry.key)
-        except (StepError, VerdictError) as err:
-            failures.append((entry, str(err)))
-            if progress:
-                print("FAILED", file=sys.stderr, flush=True)
-            continue
-        seconds = time.perf_counter() - start
-        rows.append((result, seconds))
-        if progress:
-            print(f"ok ({seconds:.2f} s)", file=sys.stderr, flush=True)
+            status = "FAILED" if error is not None else f"ok ({seconds:.2f} s)"
+            print(f"[{next(done):>3}/{len(todo)}] {key} ... {status}", file=sys.stderr, flush=True)
+
+    seconds, failed = derive_many(session, [e.key for e in todo], jobs=jobs, progress=show)
+    rows = [(session.derive(e.key), seconds[e.key]) for e in todo if e.key not in failed]
+    failures = [(e, failed[e.key]) for e in todo if e.key in failed]
     return rows, failures
+
+
+def _default_jobs() -> int:
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on every platform
+        return os.cpu_count() or 1
 
 
 def _table(header: list[str], rows: list[list[str]]) -> str:
@@ -174,7 +177,7 @@ def _check(args) -> int:
 
     session = _session(not args.no_cache)
     start = time.perf_counter()
-    rows, failures = _derive_all(session, progress=not args.json)
+    rows, failures = _derive_all(session, progress=not args.json, jobs=args.jobs)
     session.save()
     if args.json:
         print(json.dumps([_summary(session, r, s) for r, s in rows], indent=2))
@@ -264,7 +267,7 @@ def _errata(args) -> int:
     import sympy as sp
 
     session = _session(True)
-    rows, failures = _derive_all(session, progress=False)
+    rows, failures = _derive_all(session, progress=False, jobs=_default_jobs())
     session.save()
     errata = [r for r, _ in rows if r.verdict.is_erratum]
     if args.json:
@@ -483,6 +486,12 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("check", help="re-derive every result and check every step")
     p.add_argument("--json", action="store_true", help="print a JSON list instead of the table")
     p.add_argument("--no-cache", action="store_true", help="re-prove every step (ignore the check cache)")
+    p.add_argument(
+        "--jobs",
+        type=_number(int, lo=1),
+        default=_default_jobs(),
+        help="worker processes deriving results at once (default: the cores available, here %(default)s)",
+    )
     p.set_defaults(run=_check)
     sub.add_parser("list", help="list the registered results").set_defaults(run=_list)
     p = sub.add_parser("errata", help="every place where the printed form differs from the derivation")

@@ -25,6 +25,9 @@ pytest.importorskip("gmsh", reason="the FE reference needs gmsh (the test extra)
 sys.path.insert(0, str(Path(__file__).parent))  # the reference lives beside the tests
 import fem_reference as fr
 
+# in a parallel run, one worker: its module fixtures (FE studies) are shared by its tests
+pytestmark = pytest.mark.xdist_group("fem_reference")
+
 DISH = 6.0
 SIZES = (0.1, 0.05, 0.025, 0.0125)
 

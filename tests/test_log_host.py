@@ -6,26 +6,18 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from capsym.engine.registry import Session
-from capsym.sections import load
 
-
-def _derived(key):
-    load()
-    session = Session(None)
-    return session, session.derive(key)
-
-
-def test_mode_cost_is_proved_and_twice_the_modes_area():
-    session, r = _derived("micropost.host_mode_cost")
+def test_mode_cost_is_proved_and_twice_the_modes_area(session):
+    # the run's shared session (conftest.py): derived once per run, its checks proved there
+    r = session.derive("micropost.host_mode_cost")
     n, A_n = sp.Symbol("n", integer=True, positive=True), sp.Symbol("A_n", positive=True)
     gamma = next(s for s in r.rhs.free_symbols if s.name.startswith("gamma"))
     assert sp.simplify(r.rhs - gamma * sp.pi * n * A_n**2) == 0
     assert session.proved("micropost.host_mode_cost")
 
 
-def test_modes_energy_against_the_series_and_the_scene():
-    _, r = _derived("micropost.log_host_modes")
+def test_modes_energy_against_the_series_and_the_scene(session):
+    r = session.derive("micropost.log_host_modes")
     names = {s.name: s for s in r.rhs.free_symbols}
     f = sp.lambdify([names["x"], names["R_m"], names[r"\psi"], names["gamma_LV"]], r.rhs, "mpmath")
     with mpmath.workdps(60):  # the closed form cancels x and x^2 / 2: digits to spare

@@ -38,6 +38,9 @@ sys.path.insert(0, str(Path(__file__).parent))  # the references live beside the
 import dish_multipoles as dm
 import fem_reference as fr
 
+# in a parallel run, one worker: the FE studies and solves, cached per process, are shared by its tests
+pytestmark = pytest.mark.xdist_group("meniscus_fem")
+
 DISH = 6.0
 AGREE = 1e-5  # the agreement asked of the solver, relative to the scene's scale
 

@@ -24,6 +24,9 @@ from capsym.meniscus import Circle, Particle, Polygon, quadrupole, solve
 sys.path.insert(0, str(Path(__file__).parent))  # the FE reference lives beside the tests
 import fem_reference as fr
 
+# in a parallel run, one worker: the L-shape's FE study and solves, cached per process, are shared by its tests
+pytestmark = pytest.mark.xdist_group("meniscus_polygon")
+
 # the L-shape, centred on its area centroid (5/6, 5/6) so that the dish is centred on it too
 L_SHAPE = [(x - 5 / 6, y - 5 / 6) for x, y in [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]]
 CROSS = [(1, 0), (3, 0), (3, 1), (4, 1), (4, 3), (3, 3), (3, 4), (1, 4), (1, 3), (0, 3), (0, 1), (1, 1)]

@@ -34,8 +34,11 @@ def test_notebooks_are_text_only():
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("notebooks")  # one worker writes the execution cache (an SQLite file)
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
-def test_notebook_executes(path: Path, monkeypatch: pytest.MonkeyPatch):
+def test_notebook_executes(path: Path, monkeypatch: pytest.MonkeyPatch, derived):
+    """``derived``: every result is in the run's caches first, which the kernels'
+    ``Session.cached()`` recall (the autouse fixture points $XDG_CACHE_HOME at them)."""
     jupytext = pytest.importorskip("jupytext")
     nbclient = pytest.importorskip("nbclient")
     # The kernel inherits the environment: draw figures off screen, as the PNG outputs the

@@ -95,8 +95,9 @@ def _integral(integral: sp.Integral, scale: _Scale) -> mpmath.mpc:
             }
             return _value(f.xreplace(values), scale)
     else:
-        # what does not depend on the variables (a Bessel function of the parameters) once
-        integrand = sp.lambdify(variables, f.evalf(mpmath.mp.dps), modules="mpmath")
+        # what does not depend on the variables (a Bessel function of the parameters) once;
+        # common subexpressions (the cos k phi of a trigonometric polynomial) once per node
+        integrand = sp.lambdify(variables, f.evalf(mpmath.mp.dps), modules="mpmath", cse=True)
 
     def nested(k: int, env: dict):
         x, lower, upper = limits[k]

@@ -93,6 +93,7 @@ class Session:
         self._stored: dict[str, tuple[str, Result]] = _read_results(cache) if cache is not None else {}
         self.recalled = 0  # results recalled from the results cache
         self._fresh: set[str] = set()  # results derived (not recalled) in this session
+        self._survivors: set[str] = set()  # fresh results already known to survive their pickle
         if cache is not None:
             # the sources' keys as the session starts, close to when the modules were imported:
             # a file edited during a long run must not stamp results derived from its old text
@@ -116,16 +117,10 @@ class Session:
 
     def derive(self, key: str) -> Result:
         if key not in self._results:
-            registry = {e.key: e for e in entries()}
-            if key not in registry:
-                raise KeyError(f"no result registered as {key!r}")
-            e = registry[key]
-            stored = self._recall(key, e)
-            if stored is not None:
-                _require_tie(stored)
-                self._results[key] = stored
-                self.recalled += 1
-                return stored
+            recalled = self.recall(key)
+            if recalled is not None:
+                return recalled
+            e = self._entry(key)
             d = Derivation(
                 e.key, title=e.title, section=e.section, subsection=e.subsection, label=e.label, session=self
             )
@@ -136,6 +131,25 @@ class Session:
             self._results[key] = result
             self._fresh.add(key)
         return self._results[key]
+
+    def recall(self, key: str) -> Result | None:
+        """The result of ``key`` if this session holds it or it is recalled unchanged from the
+        results cache (see :meth:`derive`); None if it would have to be derived."""
+        if key in self._results:
+            return self._results[key]
+        stored = self._recall(key, self._entry(key))
+        if stored is None:
+            return None
+        _require_tie(stored)
+        self._results[key] = stored
+        self.recalled += 1
+        return stored
+
+    def _entry(self, key: str) -> Entry:
+        registry = {e.key: e for e in entries()}
+        if key not in registry:
+            raise KeyError(f"no result registered as {key!r}")
+        return registry[key]
 
     def _recall(self, key: str, entry: Entry) -> Result | None:
         """The stored result of ``key`` if its sources and those of what it uses are unchanged."""
@@ -181,20 +195,27 @@ class Session:
             return
         self._cache_path.parent.mkdir(parents=True, exist_ok=True)
         on_disk = _read_cache(self._cache_path, warn=False)  # another session may have written
-        tmp = self._cache_path.with_suffix(".tmp")
+        tmp = _private(self._cache_path)
         tmp.write_text(json.dumps({**on_disk, **self._cache}, sort_keys=True))
         tmp.replace(self._cache_path)
         registry = {e.key: e for e in entries()}
         stored = {  # a recalled result is stored already, and survived its pickle
             k: (_source_key(registry[k].func.__module__), r)
             for k, r in self._results.items()
-            if k in registry and k in self._fresh and _survives_pickling(r)
+            if k in registry and k in self._fresh and (k in self._survivors or _survives_pickling(r))
         }
         path = _results_path(self._cache_path)
-        tmp = path.with_suffix(".tmp")
+        tmp = _private(path)
         with tmp.open("wb") as f:
             pickle.dump({**self._stored, **stored}, f, protocol=pickle.HIGHEST_PROTOCOL)
         tmp.replace(path)
+
+
+def _private(path: Path) -> Path:
+    """A temporary name beside ``path`` that no other process writes (sessions in several
+    processes, say the workers of a parallel test run, may save at once): each writes its
+    own file and renames it into place, which is atomic."""
+    return path.with_name(f"{path.name}.{os.getpid()}.tmp")
 
 
 def _require_tie(result: Result) -> None:
