@@ -28,4 +28,6 @@ def test_modes_energy_against_the_series_and_the_scene(session):
     # the scene's host term uses the same closed form: pi s^2 (-log1p(-x) - x - x^2/2)
     x, s = 0.04, 5.0 * math.tan(0.2)
     scene_form = math.pi * s**2 * (-np.log1p(-x) - x - x**2 / 2)
-    assert math.isclose(float(f(mpmath.mpf(x), 5, mpmath.mpf("0.2"), 1)), scene_form, rel_tol=1e-12)
+    with mpmath.workdps(30):  # at mpmath's default 15 digits the cancellation costs 3 of them
+        closed = float(f(mpmath.mpf(x), 5, mpmath.mpf("0.2"), 1))
+    assert math.isclose(closed, scene_form, rel_tol=1e-12)

@@ -238,14 +238,15 @@ def _zero(expr: sp.Expr) -> bool:
     for rewrite in rewrites:
         if rewrite(expr) == 0:
             return True
+    # trigonometric and hyperbolic functions of the same arguments mixed (a conformal map):
+    # in exponentials they become rational functions.  Tried before simplify alone, which
+    # spends seconds failing on them; the order changes what it costs, not what is accepted.
+    hyperbolic = (sp.sinh, sp.cosh, sp.tanh, sp.coth, sp.cot, sp.tan)
+    if any(expr.has(f) for f in hyperbolic) and sp.simplify(sp.together(expr.rewrite(sp.exp))) == 0:
+        return True
     # simplify may return an equivalent expression that is not literally 0 (e.g. a
     # Piecewise); only an exact 0 counts.
-    if sp.simplify(expr) == 0:
-        return True
-    # trigonometric and hyperbolic functions of the same arguments mixed (a conformal map):
-    # in exponentials they become rational functions
-    hyperbolic = (sp.sinh, sp.cosh, sp.tanh, sp.coth, sp.cot, sp.tan)
-    return any(expr.has(f) for f in hyperbolic) and sp.simplify(sp.together(expr.rewrite(sp.exp))) == 0
+    return sp.simplify(expr) == 0
 
 
 def is_zero(expr: sp.Basic) -> bool:
