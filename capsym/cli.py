@@ -490,7 +490,7 @@ def _parser() -> argparse.ArgumentParser:
         "--jobs",
         type=_number(int, lo=1),
         default=_default_jobs(),
-        help="worker processes deriving results at once (default: the cores available, here %(default)s)",
+        help="worker processes deriving results at once (default: one per core available)",
     )
     p.set_defaults(run=_check)
     sub.add_parser("list", help="list the registered results").set_defaults(run=_list)
