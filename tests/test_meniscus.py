@@ -9,6 +9,8 @@ shares code with the boundary-integral solver.
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -30,6 +32,9 @@ from capsym.meniscus import (
     solve,
     undulation,
 )
+
+sys.path.insert(0, str(Path(__file__).parent))  # the tests' shared set-ups
+from rigid_motion import solved_and_moved
 
 H1, H2, A1, A2 = 0.1, 0.07, 0.3, 0.2
 
@@ -165,11 +170,8 @@ def _scene():
 
 def test_translating_rotating_and_permuting_the_scene_changes_nothing():
     scene = _scene()
-    base = solve(scene, tol=1e-11)
-    beta, shift = 0.7, (3.0, -1.5)
-    turned = solve([p.moved(shift, beta) for p in scene], tol=1e-11)
+    base, turned, rot = solved_and_moved(scene, tol=1e-11)
     assert turned.energy == pytest.approx(base.energy, rel=1e-11)
-    rot = np.array([[math.cos(beta), -math.sin(beta)], [math.sin(beta), math.cos(beta)]])
     assert turned.forces == pytest.approx(
         base.forces @ rot.T, rel=1e-8, abs=1e-12 * np.abs(base.forces).max()
     )

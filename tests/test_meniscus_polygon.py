@@ -23,6 +23,7 @@ from capsym.meniscus import Circle, Particle, Polygon, quadrupole, solve
 
 sys.path.insert(0, str(Path(__file__).parent))  # the FE reference lives beside the tests
 import fem_reference as fr
+from rigid_motion import solved_and_moved
 
 # in a parallel run, one worker: the L-shape's FE study and solves, cached per process, are shared by its tests
 pytestmark = pytest.mark.xdist_group("meniscus_polygon")
@@ -138,11 +139,8 @@ def test_rotating_and_translating_an_l_shape_scene_changes_nothing():
     scene = _scene()
     # tol on the interaction energy, a few per cent of the particles' own: 1e-9 of it
     # already takes 2000 nodes; the nodes move with the shapes, so the invariance is sharper
-    base = solve(scene, tol=1e-9)
-    beta, shift = 0.7, (3.0, -1.5)
-    turned = solve([p.moved(shift, beta) for p in scene], tol=1e-9)
+    base, turned, rot = solved_and_moved(scene, tol=1e-9)
     assert turned.energy == pytest.approx(base.energy, rel=1e-10)
-    rot = np.array([[math.cos(beta), -math.sin(beta)], [math.sin(beta), math.cos(beta)]])
     scale_f, scale_t = np.abs(base.forces).max(), np.abs(base.torques).max()
     assert turned.forces == pytest.approx(base.forces @ rot.T, abs=1e-8 * scale_f)
     assert turned.torques == pytest.approx(base.torques, abs=1e-8 * scale_t)

@@ -42,7 +42,7 @@ def test_direct_against_mpmath():
                 s4 += mp.mpc(complex(c[m])) / d**4
                 s5 += mp.mpc(complex(c[m])) / d**5
             assert abs(complex(s4) - p4[k]) <= e4[k] + 1e-30 and abs(complex(s5) - p5[k]) <= e5[k] + 1e-30
-            assert e4[k] < 1e-12 * max(abs(complex(s4)), 1e-300) * 1e3
+            assert e4[k] < 1e-9 * abs(complex(s4))  # and the bound is not loose
 
 
 @pytest.mark.parametrize("rc", [6.0, 30.0, 120.0])
@@ -110,10 +110,13 @@ def test_remainder_bounds_the_pair_part_beyond_its_leading_term(rc):
 def test_bad_input(args, message):
     with pytest.raises(ValueError, match=message):
         far_sums.leading_sums(*args)
+
+
+def test_bad_method_and_radius():
     with pytest.raises(ValueError, match="method"):
         far_sums.leading_sums(np.array([0, 1 + 0j]), np.ones(2, complex), [], [], 1.0, method="tree")
     with pytest.raises(ValueError, match="rc"):
-        far_sums.remainder(3.0, 1.0)
+        far_sums.remainder(3.0, 1.0)  # the remainder's bound holds from rc = 4 a
 
 
 def test_compiled_crowd_against_every_pair_listed(monkeypatch):
