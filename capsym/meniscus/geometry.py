@@ -109,8 +109,32 @@ def approaches(shapes, within: float, enclosing: int | None = None) -> list[Appr
 
 
 def inside(shape, points: np.ndarray, m: int = 1024) -> np.ndarray:
-    """Whether each point x + i y lies inside the closed curve (winding number of samples)."""
+    """Whether each point x + i y lies inside the closed curve (the polygon of ``m`` samples).
+
+    A crossing-number test: a horizontal ray from each point crosses the polygon's edges an
+    odd number of times if it is inside.  Points outside the polygon's bounding box are
+    outside; the others are sorted by height, so each edge meets only the points in its
+    band of heights (a slice): the work is ~ the number of points times the edges in a
+    band, not points times ``m``.
+    """
     z = _samples(shape, m)[1]
-    w = np.asarray(points)[..., None] - z
-    turn = np.angle(np.roll(w, -1, axis=-1) / w).sum(axis=-1)
-    return np.abs(turn) > np.pi
+    pts = np.asarray(points)
+    flat = pts.reshape(-1)
+    out = np.zeros(flat.shape, bool)
+    x0, y0 = z.real, z.imag
+    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+    px, py = flat.real, flat.imag
+    box = np.flatnonzero((px >= x0.min()) & (px <= x0.max()) & (py >= y0.min()) & (py <= y0.max()))
+    if box.size:
+        order = np.argsort(py[box], kind="stable")
+        sx, sy = px[box][order], py[box][order]
+        odd = np.zeros(box.size, bool)
+        # half-open bands [min, max) count a vertex once and skip horizontal edges
+        lo = np.searchsorted(sy, np.minimum(y0, y1), side="left")
+        hi = np.searchsorted(sy, np.maximum(y0, y1), side="left")
+        for e in np.flatnonzero(hi > lo):
+            band = slice(lo[e], hi[e])
+            cut = x0[e] + (sy[band] - y0[e]) * ((x1[e] - x0[e]) / (y1[e] - y0[e]))
+            odd[band] ^= sx[band] < cut
+        out[box[order]] = odd
+    return out.reshape(pts.shape)

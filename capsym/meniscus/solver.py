@@ -202,8 +202,9 @@ class Solution:
         """(forces, torques) as -dE/dx, -dE/dy, -dE/dphi by centred differences, Richardson-extrapolated.
 
         Every particle is moved in turn (its data moving with it), so this costs 12 N
-        solves.  ``step`` (default 1e-3 of the smallest particle size, and 1e-3 rad) sets
-        the differences; the truncation error is O(step^4).
+        solves, each a single pass at the nodes the solve converged on.  ``step`` (default
+        1e-3 of the smallest particle size, and 1e-3 rad) sets the differences; the
+        truncation error is O(step^4).
         """
         return _energy_derivatives(self._state, step)
 
@@ -758,10 +759,21 @@ def _energy_derivatives(state, step):
     h_a = 1e-3 if step is None else float(step) / size
     forces, torques = np.zeros((len(particles), 2)), np.zeros(len(particles))
 
+    host, container, lc, gamma = kw["host"], kw["container"], kw["lc"], kw["gamma"]
+    base, bumps, scale = state["plan"]
+
     def energy(k, shift=(0.0, 0.0), rotation=0.0):
+        # the converged solve's nodes (counts, clustering, scale), not a new refinement: one
+        # solve per move, and the discretisation error then varies smoothly with the move
+        # rather than jumping where a refinement would choose other nodes
         moved = list(particles)
         moved[k] = particles[k].moved(shift, rotation, tuple(particles[k].shape.centre))
-        return solve(moved, **kw).energy
+        curves = _curves(moved, host, container)
+        if math.isfinite(lc):
+            return gravity.solve_once(
+                host, container, curves, base, bumps, scale, gamma, float(lc), MAX_NODES
+            )["energy"]
+        return _solve_once(host, container, curves, base, bumps, scale, gamma)["energy"]
 
     def derivative(k, kind, h):
         def at(s):
@@ -903,6 +915,7 @@ def solve(
         float(np.max(np.abs(state["torques"] - previous["torques"]), initial=0.0)),
     )
     state.update(
+        plan=(base, bumps, scale),
         curves=curves,
         host=host,
         particles=particles,
