@@ -451,7 +451,14 @@ def _mesh(holes: Sequence[Hole], dish: float, size: float, far: float, corner: f
     """Quadratic triangles of the dish less the holes; returns (MeshTri2, curve owner map).
 
     ``owner[k]`` lists the boundary node indices of hole k (k = len(holes) is the dish wall).
+    A mesh depends on the holes' geometry only (``Hole`` compares and hashes without its
+    data), so studies of one scene with other data or with gravity reuse it.
     """
+    return _mesh_of(tuple(holes), float(dish), float(size), float(far), float(corner))
+
+
+@functools.lru_cache(maxsize=8)
+def _mesh_of(holes: tuple[Hole, ...], dish: float, size: float, far: float, corner: float):
     import skfem
 
     with _gmsh() as gmsh:

@@ -94,7 +94,9 @@ def test_generated_numeric_modules_are_fresh(derived):
 def test_generated_latex_is_fresh_and_deterministic(derived, check_cache):
     assert latex.stale(session=derived) == [], "run `capsym latex` and commit"
     derived.save()
-    assert latex.render(derived) == latex.render(Session(check_cache))  # a second, independent session
+    # a second, independent session renders the same files (each rendering is compared
+    # with the committed copy, so the two are equal to each other)
+    assert latex.stale(session=Session(check_cache)) == []
 
 
 @pytest.mark.parametrize("cmd", [["latex", "--check"], ["codegen", "--check"]])
