@@ -200,3 +200,65 @@ def test_hop_gains_against_mpmath_including_tiny_ratios():
             (hm._sum_modes(s * 0.9, t, 2), [modes(0.9 * b, a, 2) for a, b in zip(t, s, strict=True)]),
         ):
             assert np.allclose(got, [float(w) for w in want], rtol=1e-14, atol=0)
+
+
+def _crowd_z(n, spacing, rng, min_gap=3.2):
+    """n centres about spacing apart, no two closer than min_gap."""
+    zs = []
+    side = spacing * np.sqrt(n)
+    while len(zs) < n:
+        z = complex(rng.uniform(0, side), rng.uniform(0, side))
+        if all(abs(z - w) >= min_gap for w in zs):
+            zs.append(z)
+    return np.array(zs)
+
+
+@pytest.mark.parametrize(("n", "reach"), [(40, None), (120, 25.0)])
+def test_mode_sums_equal_the_sum_over_triples(n, reach):
+    """Every triple of listed pairs by mode sums, against the list of triples: E, its gradient
+    and W to rounding (all pairs listed, and a neighbour list)."""
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(n)
+    z = _crowd_z(n, 6.0, rng)
+    a = rng.uniform(0.8, 1.0, n)
+    Q = 0.05 * (rng.normal(size=n) + 1j * rng.normal(size=n))
+    if reach is None:
+        i, j = _all(n)
+    else:
+        i, j = cKDTree(np.column_stack([z.real, z.imag])).query_pairs(reach, output_type="ndarray").T
+    ci, cj, ck = tb.triples(n, i, j)
+    E1, g1, W1, _ = tb.energy(z, a, Q, ci, cj, ck)
+    E2, g2, W2, tail = tb.mode_sums(z, a, Q, i, j)
+    assert abs(E2 - E1) <= 1e-12 * abs(E1) + tail
+    assert np.abs(g2 - g1).max() <= 1e-11 * np.abs(g1).max()
+    assert np.abs(W2 - W1).max() <= 1e-11 * np.abs(W1).max()
+
+
+def test_mode_sums_with_fewer_modes_within_their_tail_bound_against_mpmath():
+    """Four disks 3.2 to 5 radii apart (the modes fall slowest there): the sum over every mode
+    in mpmath (to 80 modes, 30 digits) against mode_sums with each tail budget; the error is
+    within the tail bound and the bound is not loose beyond 1e4."""
+    import mpmath as mp
+
+    z = np.array([0, 3.2, 1.5 + 3.4j, 4.6 + 2.1j])
+    a = np.array([1.0, 1.0, 0.9, 1.0])
+    Q = np.array([0.08, -0.05 + 0.03j, 0.06j, 0.04 - 0.02j])
+    n = len(z)
+    i, j = _all(n)
+    with mp.workdps(30):
+        exact = mp.mpf(0)
+        for c in range(n):
+            for k1, k2 in itertools.permutations([x for x in range(n) if x != c], 2):
+                dij = mp.mpc(z[c]) - mp.mpc(z[k1])
+                dki = mp.mpc(z[k2]) - mp.mpc(z[c])
+                pref = mp.conj(mp.mpc(Q[k2])) * mp.mpc(Q[k1]) * mp.mpf(a[k1]) ** 2 * mp.mpf(a[k2]) ** 2
+                for m in range(2, 81):
+                    cm = mp.pi * (-1) ** m * m * (m + 1) ** 2
+                    geo = mp.conj(dij) ** -(m + 2) * dki ** -(m + 2)
+                    exact += mp.re(cm * mp.mpf(a[c]) ** (2 * m) * pref * geo)
+        exact = float(exact)
+    for budget in (0.0, 1e-9, 1e-6, 1e-4):
+        E, _, _, tail = tb.mode_sums(z, a, Q, i, j, budget)
+        assert abs(E - exact) <= tail
+        assert tail <= max(budget, 1e4 * abs(E - exact), 1e-15 * abs(exact))

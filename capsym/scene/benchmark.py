@@ -9,7 +9,7 @@ import numpy as np
 
 from capsym.meniscus import Circle, Particle, quadrupole, solve
 from capsym.meniscus import Micropost as PostHost
-from capsym.scene.compile import _host_terms, _pair_values, _prepare, compile
+from capsym.scene.compile import Unreachable, _host_terms, _pair_values, _prepare, compile
 from capsym.scene.model import Micropost, Scene
 
 A, RM, PSI, H = 5e-6, 1e-4, 0.28, 25e-9
@@ -81,9 +81,8 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
             try:
                 m = compile(scene, tol=tol, relative=True)
                 e, _ = m.energy(), m.forces()
-            except ValueError as err:
-                achieved = float(str(err).split("achieved is ")[1].split(" J")[0])
-                unreachable = f"unreachable: {achieved / abs(e_naive):.1e}"
+            except Unreachable as err:
+                unreachable = f"unreachable: {err.relative:.1e}"
                 rows.append(
                     [
                         str(n),

@@ -35,7 +35,8 @@ Ladder per pair, each with its error bound:
 
 Three-body (``capsym.scene.three_body``): for free circles at least 3 radii apart, the
 first non-additive term, j's field reflected by i (every mode) acting on k, is computed for
-the triples of pairs closer than r3 (grown until the others' leading bound fits), and the
+every triple of listed pairs by sums over the pairs for each mode (no list of triples), the
+others' leading term bounded, and the
 rest (three hops or more) is bounded by the hop gains; elsewhere clusters are formed until
 the old leading bound T <= 72 pi sum_i a_i^4 (g_i^2 - g_i,cluster^2), g_i = sum_j |Q_j| a_j^2
 / r_ij^4 (4x the leading term, for the rest), fits.
@@ -70,7 +71,7 @@ from capsym.meniscus.heights import Constant, Undulation, _Sum
 from capsym.scene import far_sums, gradient_bounds, host_modes, post_reflection, tail_sums, three_body
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
-__all__ = ["Model", "StalePlan", "compile"]
+__all__ = ["Model", "StalePlan", "Unreachable", "compile"]
 
 _ORDERS = (4, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26)
 #: pairs closer than this (in particle sizes) are never neglected: the series' safety factor
@@ -82,8 +83,9 @@ _SHARES = {"host": 0.1, "post": 0.25, "neglected": 0.15, "pairs": 0.1, "three-bo
 #: candidate cluster thresholds, in sizes (centre distance)
 _CLUSTER_RADII = (2.2, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 11.0, 16.0)
 _MAX_CLUSTER = 40
-#: the most triples whose three-body term is computed (memory: about 200 bytes each)
-_MAX_TRIPLES = 2_000_000
+#: decide an unreachable tolerance from what no choice removes, before any cluster solve or
+#: second plan (off only to test that decision)
+_EARLY_CHECK = True
 #: scenes up to this many particles enumerate every pair
 _ALL_PAIRS = 64
 #: the powers of the tail sums the bounds use (``_packing``)
@@ -202,6 +204,9 @@ class _Prep:
     Qhost: np.ndarray
     dQhost: np.ndarray  # (N, 2): d Qhost / dx, dy
     sums: dict = field(default_factory=dict)  # rc -> {p: tail_sums.beyond}
+    #: how far any two centres may move apart or together (twice the skin): the cell sums hold
+    #: for every configuration within it of the one they were computed at
+    shift: float = 0.0
 
 
 def _host_quadrupole(z, a, interface, ell, lc_log):
@@ -402,7 +407,11 @@ def _packing(prep, rc, p):
     u = rc - 2 * amax
     dense = 2 / inner**2 * (u ** (2 - p) / (p - 2) + amax * u ** (1 - p) / (p - 1))
     if rc not in prep.sums:
-        prep.sums[rc] = tail_sums.beyond(prep.z, rc, _POWERS)
+        # centres beyond rc now were beyond rc - shift, and r >= r0 rc / (rc + shift) for them:
+        # sum r^-p <= (1 + shift / rc)^p sum_{r0 > rc - shift} r0^-p, for any moves within the skin
+        inner = rc - prep.shift
+        raw = tail_sums.beyond(prep.z, inner, _POWERS) if inner > 0 else {}
+        prep.sums[rc] = {q: v * (1 + prep.shift / rc) ** q for q, v in raw.items()}
     cells = prep.sums[rc].get(float(p), math.inf)
     return min(dense, len(prep.z) / rc**p, cells)
 
@@ -470,22 +479,16 @@ def _pair_values(method, order, r, a, q1, q2, theta):
 
 
 def _components(n, edges):
-    parent = list(range(n))
+    """The connected groups (two members or more) of the graph on n nodes with these edges."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
 
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for i, j in edges:
-        ri, rj = find(i), find(j)
-        if ri != rj:
-            parent[ri] = rj
-    groups = {}
-    for i in range(n):
-        groups.setdefault(find(i), []).append(i)
-    return [g for g in groups.values() if len(g) > 1]
+    e = np.asarray(list(edges) if not isinstance(edges, np.ndarray) else edges, int).reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    order = np.argsort(label, kind="stable")
+    cuts = np.flatnonzero(np.diff(label[order])) + 1
+    return [g.tolist() for g in np.split(order, cuts) if len(g) > 1]
 
 
 def _labels(n, groups):
@@ -495,20 +498,23 @@ def _labels(n, groups):
     return label
 
 
-def _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail=0.0):
+def _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail=0.0, cache=None):
     """72 pi sum_i a_i^4 sum_{j != k} w_ij w_ik over triples not all in one cluster,
-    w_ij = |Q_j| a_j^2 / r_ij^4; g_tail bounds each particle's sum over unenumerated j."""
+    w_ij = |Q_j| a_j^2 / r_ij^4; g_tail bounds each particle's sum over unenumerated j.
+    ``cache`` (a dict) keeps the sums over every pair between calls on the same pairs."""
     n = len(prep.z)
-    w_ij = qe[j_idx] * prep.a[j_idx] ** 2 / r**4
-    w_ji = qe[i_idx] * prep.a[i_idx] ** 2 / r**4
-
-    def sums(mask):
-        g = np.bincount(i_idx, w_ij * mask, n) + np.bincount(j_idx, w_ji * mask, n)
-        h = np.bincount(i_idx, (w_ij * mask) ** 2, n) + np.bincount(j_idx, (w_ji * mask) ** 2, n)
-        return g, h
-
-    g, h = sums(np.ones(len(r)))
-    gc, hc = sums(cluster_of[i_idx] == cluster_of[j_idx])
+    cache = {} if cache is None else cache
+    if "w" not in cache:
+        w_ij = qe[j_idx] * prep.a[j_idx] ** 2 / r**4
+        w_ji = qe[i_idx] * prep.a[i_idx] ** 2 / r**4
+        g = np.bincount(i_idx, w_ij, n) + np.bincount(j_idx, w_ji, n)
+        h = np.bincount(i_idx, w_ij**2, n) + np.bincount(j_idx, w_ji**2, n)
+        cache["w"], cache["gh"] = (w_ij, w_ji), (g, h)
+    (w_ij, w_ji), (g, h) = cache["w"], cache["gh"]
+    same = np.flatnonzero(cluster_of[i_idx] == cluster_of[j_idx])  # the pairs inside a cluster
+    i, j, wi, wj = i_idx[same], j_idx[same], w_ij[same], w_ji[same]
+    gc = np.bincount(i, wi, n) + np.bincount(j, wj, n)
+    hc = np.bincount(i, wi**2, n) + np.bincount(j, wj**2, n)
     g = g + g_tail
     return float(_THREE_BODY * np.sum(prep.a**4 * ((g**2 - h) - (gc**2 - hc))))
 
@@ -636,6 +642,10 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     unit = scene.gamma * ell**2
     iface = scene.interface
     prep = _prepare(scene, ell, lc_log=not (isinstance(iface, Micropost) and math.isfinite(iface.lc)))
+    if plan is not None:  # the tail sums of the plan: computed once, for every move within its skin
+        prep.sums, prep.shift = dict(plan["sums"]), 2 * plan["skin"] / ell
+    else:
+        prep.shift = 2 * skin / ell
     n = len(prep.z)
     qe = np.where(prep.ok, np.abs(prep.Q - prep.Qhost), prep.amp)
     if plan is not None:
@@ -823,6 +833,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
 
     # free circles of one kind far enough apart: the three-body term computed, the rest bounded
     three = None
+    alternatives = {}  # the least bound of the choices not taken (for the floor of an unreachable tol)
     if plan is not None:
         if must.any() and plan["three"] is not None:
             raise StalePlan("a pair outside the pair law")
@@ -836,43 +847,60 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
                 "uncomputed": three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, near, g_tail),
             }
     elif prep.ok.all() and not must.any() and n > 2:
+        # every triple of listed pairs by mode sums (``three_body.mode_sums``); the others'
+        # leading term bounded (through the unlisted pairs only), and the rest
         rest = three_rest()
-        # the triples computed: both pairs closer than r3, grown until the others' bound fits
-        ladder = [8 * prep.a.max()]
-        while ladder[-1] < rc:
-            ladder.append(ladder[-1] * 1.5)
-        masks = []
-        for r3 in ladder:  # the radii whose triples fit in memory
-            near = r < r3
-            deg = np.bincount(np.concatenate([i_idx[near], j_idx[near]]), minlength=n)
-            if np.sum(deg * (deg - 1) // 2) > _MAX_TRIPLES:
-                break
-            masks.append(near)
-        bounds = three_body.leading_bounds(prep.a, qe, i_idx, j_idx, r, masks, g_tail)
-        for r3, near, uncomputed in zip(ladder, masks, bounds, strict=False):
-            if rest + uncomputed <= share["three-body"] * 0.9:  # the modes' tail comes on top
-                tri = three_body.triples(n, i_idx[near], j_idx[near])
-                three = {"triples": tri, "rest": rest, "uncomputed": uncomputed, "radius": r3, "near": near}
-                chosen = "none: the three-body term is computed"
-                break
-    for radius in () if (three is not None or plan is not None) else (None, *_CLUSTER_RADII, math.inf):
+        every = np.ones(len(r), bool)
+        uncomputed = three_body.leading_bound(prep.a, qe, i_idx, j_idx, r, every, g_tail)
+        alternatives["three-body"] = rest + uncomputed
+        summed = {
+            "mode sums": True,
+            "rest": rest,
+            "uncomputed": uncomputed,
+            "radius": math.inf,
+            "near": every,
+        }
+        if rest + uncomputed <= share["three-body"] * 0.9:  # the modes' tail comes on top
+            three, chosen = summed, "none: the three-body term is computed"
+    # which parts met their share: one that did not has had every choice tried (its bound is a
+    # floor on what this scene can reach, whatever the tolerance)
+    fitted = {"three-body": True, "post": True, "host": True}
+    host_floor = 0.0  # the host modes' bound (the log-versus-Bessel gap is not a floor)
+    searched = three is None and plan is None
+    if searched:
+        fitted["three-body"] = False
+    tb_cache = {}
+    for radius in () if not searched else (None, *_CLUSTER_RADII, math.inf):
         if radius is None:
             edges = must
         elif math.isfinite(radius):
             edges = must | (~neglected & (r < radius * a_pair))
         else:  # all enumerated pairs: the neglected ones' triples too
             edges = np.ones(len(r), bool)
-        trial = _components(n, zip(i_idx[edges], j_idx[edges], strict=True))
+        trial = _components(n, np.column_stack([i_idx[edges], j_idx[edges]]))
         if any(len(g) > _MAX_CLUSTER for g in trial):
             break
         groups, chosen = trial, radius
-        if _three_body(prep, qe, i_idx, j_idx, r, _labels(n, groups), g_tail) <= share["three-body"]:
+        if (
+            _three_body(prep, qe, i_idx, j_idx, r, _labels(n, groups), g_tail, tb_cache)
+            <= share["three-body"]
+        ):
+            fitted["three-body"] = True
             break
+    if (
+        searched
+        and not fitted["three-body"]
+        and alternatives.get("three-body", math.inf)
+        < _three_body(prep, qe, i_idx, j_idx, r, _labels(n, groups), g_tail, tb_cache)
+    ):
+        # neither fits, and the triples computed leave less than the largest clusters: compute them
+        three = summed
+        groups, chosen = [], "none: the three-body term is computed"
     # the post: its reflection computed where the particles are free circles that need no
     # cluster, else particles whose reflection bound does not fit are solved with it
     post = None
     post_planned = plan is None or plan["post"]
-    if isinstance(iface, Micropost) and not groups and prep.ok.all() and not must.any() and post_planned:
+    if isinstance(iface, Micropost) and prep.ok.all() and not must.any() and post_planned:
         c = complex(*iface.centre) / ell
         Rm, Rring = iface.Rm / ell, iface.Rring / ell
         graph = pair_graph(True)
@@ -889,7 +917,10 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             min(prep.a.max() / rc, 0.25),
             graph,
         )
-        if rest_p <= share["post"] * 0.9 or plan is not None:  # the modes' tail comes on top
+        alternatives["post"] = rest_p
+        if groups:
+            pass  # computed only with no cluster: its bound is the alternative to the solves
+        elif rest_p <= share["post"] * 0.9 or plan is not None:  # the modes' tail comes on top
             post = {"centre": c, "Rm": Rm, "Rring": Rring, "rest": rest_p}
     if isinstance(iface, Micropost) and post is None:
         member = np.zeros(n, bool)
@@ -902,9 +933,20 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
                 break
             post_members.append(int(k))
             acc -= float(root[k])
-        if post_members:
-            groups = _merge(groups, post_members)
         spent["post"] = max(acc, 0.0) ** 2  # (sum_k sqrt(B_k))^2: each reflection and its cross terms
+        fitted["post"] = plan is not None or spent["post"] <= share["post"]
+        if not fitted["post"] and not groups and alternatives.get("post", math.inf) < spent["post"]:
+            # neither fits, and the reflections computed leave less than the most solved: compute them
+            c = complex(*iface.centre) / ell
+            post = {
+                "centre": c,
+                "Rm": iface.Rm / ell,
+                "Rring": iface.Rring / ell,
+                "rest": alternatives["post"],
+            }
+            post_members = []
+        elif post_members:
+            groups = _merge(groups, post_members)
     cluster_of = _labels(n, groups)
     hi, hi_radius = None, 0.0
     if isinstance(iface, Micropost) and prep.ok.all():
@@ -930,6 +972,8 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
                 best, hi_radius = (b, near), r_hi
             if b <= share["host"] * 0.5:
                 break
+        else:  # every radius tried
+            fitted["host"] = plan is not None
         b, near = best
         host_info["host modes n >= 3"] = (
             "not bounded (particles closer than 3 radii, or a / L above 1/2)"
@@ -939,17 +983,23 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         )
         if math.isfinite(b):
             spent["host"] += b
+            host_floor = b
             if near.any():
                 hi = (c, s_post, near)
     in_cluster = cluster_of[i_idx] == cluster_of[j_idx]
     if three is None:
-        spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail)
-    else:
-        ci, cj, ck = three["triples"]
-        inside = (cluster_of[ci] == cluster_of[cj]) & (cluster_of[ci] == cluster_of[ck])
-        ci, cj, ck = ci[~inside], cj[~inside], ck[~inside]
-        E3, grad3, W3, mode_tail = three_body.energy(prep.z, prep.a, prep.Q - prep.Qhost, ci, cj, ck)
+        spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail, tb_cache)
+    else:  # every triple of listed pairs, less those inside a cluster (solved)
+        Qe = prep.Q - prep.Qhost
+        budget3 = max(share["three-body"] - three["rest"] - three["uncomputed"], 0.0) / 2
+        E3, grad3, W3, mode_tail = three_body.mode_sums(prep.z, prep.a, Qe, i_idx, j_idx, budget3)
+        ci, cj, ck = _listed_inside(n, groups, i_idx, j_idx)
+        if len(ci):
+            e_in, g_in, w_in, _ = three_body.energy(prep.z, prep.a, Qe, ci, cj, ck)
+            E3, grad3, W3 = E3 - e_in, grad3 - g_in, W3 - w_in
         spent["three-body"] = three["rest"] + three["uncomputed"] + mode_tail
+        deg = np.bincount(np.concatenate([i_idx, j_idx]), minlength=n)
+        n_triples = int(np.sum(deg * (deg - 1) // 2)) - len(ci)
     t1 = time.perf_counter()
 
     # pairs kept: series at the lowest order within each pair's share, else exact
@@ -1043,7 +1093,39 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         E += E3
         F -= grad3 + 2 * np.real(W3 * -prep.dQhost[:, 0]) + 2j * np.real(W3 * -prep.dQhost[:, 1])
         T -= 2 * np.real(W3 * (-2j) * prep.Q)
-        counts["three-body triples"] = len(ci)
+        counts["three-body triples"] = n_triples
+
+    # before any cluster solve: is the tolerance out of reach whatever is solved?
+    floor = {
+        k: host_floor if k == "host" else min(spent[k], alternatives.get(k, 0.0))
+        for k, ok in fitted.items()
+        if not ok
+    }
+    floor = {k: v for k, v in floor.items() if v > 0}  # what no choice of this compiler removes
+    if plan is None and groups and _EARLY_CHECK:
+        E_range = None
+        if relative and not must.any():
+            E_range = _energy_range(
+                prep,
+                qe,
+                E,
+                spent,
+                (i_idx, j_idx, r, theta, a_pair),
+                in_cluster & ~neglected,
+                g_tail,
+                three,
+                cluster_of,
+                post,
+                post_b,
+                tb_cache,
+            )
+        reach = tol_abs if not relative else (tol * E_range[1] if E_range else math.inf)
+        if sum(floor.values()) > reach * (1 + 1e-9):
+            raise _unreachable(tol, relative, floor, unit, E_range, floor=True, estimated=True)
+        if relative and E_range and _scale is None and E_range[0] > 0 and tol_abs > tol * E_range[0]:
+            # the first estimate of the energy's scale may be too large: plan again with a lower
+            # bound on |E| (before the solves, so that none is made twice)
+            return compile(scene, tol=tol, relative=True, skin=skin, _scale=E_range[0])
 
     # cluster solves: replace their members' host terms and intra-cluster pairs
     clusters, cluster_force_errors = [], []
@@ -1099,6 +1181,12 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         raise StalePlan("the plan's choices no longer meet the tolerance here")
     if (
         plan is None
+        and _EARLY_CHECK
+        and sum(floor.values()) > (tol * abs(E) if relative else tol_abs) * (1 + 1e-9)
+    ):
+        raise _unreachable(tol, relative, floor, unit, (abs(E), abs(E)) if relative else None, floor=True)
+    if (
+        plan is None
         and relative
         and bound > tol * abs(E) * (1 + 1e-9)
         and (_scale is None or _scale > abs(E) * 1.0001)
@@ -1107,11 +1195,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         # the first estimate of the energy's scale was too large: plan again with the energy found
         return compile(scene, tol=tol, relative=True, skin=skin, _scale=abs(E) * 0.999)
     if plan is None and bound > tol_abs * (1 + 1e-9):
-        raise SceneError(
-            f"tol: {tol:g}{' (relative)' if relative else ' J'} is not reachable: the error bound achieved is "
-            f"{bound * unit:.3g} J ({', '.join(f'{k} {v * unit:.2g}' for k, v in spent.items())}); "
-            "the largest part sets what is achievable"
-        )
+        raise _unreachable(tol, relative, spent, unit, (abs(E), abs(E)) if relative else None)
     pair_info = {
         "neighbour radius": rc * ell,
         "enumerated": len(r),
@@ -1147,16 +1231,91 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             "span": span,
             "ij": ij,
             "neglected": neglected,
-            "three": None
-            if three is None
-            else {"triples": three["triples"], "radius": three["radius"], "near": three["near"]},
+            "three": None if three is None else {k: three[k] for k in ("radius", "near", "mode sums")},
             "groups": groups,
             "chosen": chosen,
             "post": post is not None,
             "host modes radius": hi_radius,
             "method": method,
+            "sums": dict(prep.sums) if plan is None else plan["sums"],
         },
     )
+
+
+class Unreachable(SceneError):
+    """A tolerance out of reach: ``bound`` (J) is what the compiler's choices leave at best,
+    ``relative`` that bound over the largest abs(E) possible (None for an absolute tol)."""
+
+    def __init__(self, message, bound, relative=None):
+        super().__init__(message)
+        self.bound, self.relative = bound, relative
+
+
+def _unreachable(tol, relative, parts, unit, E_range=None, floor=False, estimated=False) -> Unreachable:
+    """The error for an unreachable tolerance: the bound achieved (or with ``floor``, what every
+    choice leaves at least), its parts, its largest part and, with ``E_range`` (bounds on
+    abs(E), scaled; ``estimated`` before any cluster solve), the relative tolerance."""
+    bound = float(sum(parts.values()))
+    what = "every choice tried leaves a bound of at least" if floor else "the error bound achieved is"
+    text = (
+        f"tol: {tol:g}{' (relative)' if relative else ' J'} is not reachable: {what} "
+        f"{bound * unit:.3g} J ({', '.join(f'{k} {v * unit:.2g}' for k, v in parts.items())})"
+    )
+    rel = None
+    if E_range is not None and E_range[1] > 0:
+        hi = E_range[1]
+        rel = bound / hi
+        if estimated:
+            text += f", at least {rel:.2g} of the energy (|E| <= {hi * unit:.3g} J, bounded before any cluster solve)"
+        else:
+            text += f", {'at least ' if floor else ''}{rel:.2g} of the energy"
+    largest = max(parts, key=parts.get)
+    why = {
+        "host": "the post's log-host modes n >= 3 (their bound does not shrink with more pairs computed)",
+        "three-body": "the three-body rest (the triples computed, or the largest clusters solved)",
+        "post": "the post's reflections with the most particles solved with it",
+    }.get(largest, largest)
+    return Unreachable(text + f"; the largest part sets what is achievable: {why}", bound * unit, rel)
+
+
+def _listed_inside(n, groups, i_idx, j_idx):
+    """The triples (centre, one, other) inside one group whose two pairs are both listed."""
+    ci, cj, ck = three_body.inside(groups)
+    if not len(ci):
+        return ci, cj, ck
+    keys = np.minimum(i_idx, j_idx) * n + np.maximum(i_idx, j_idx)
+
+    def listed(u, v):
+        return np.isin(np.minimum(u, v) * n + np.maximum(u, v), keys)
+
+    keep = listed(ci, cj) & listed(ci, ck)
+    return ci[keep], cj[keep], ck[keep]
+
+
+def _energy_range(prep, qe, E_pre, spent, pairs_, intra, g_tail, three, cluster_of, post, post_b, tb_cache):
+    """Bounds (lo, hi) on abs(E), before any cluster solve: the energy with every pair by the
+    pair law (the intra-cluster ones too) and its bound without clusters (three-body by the
+    leading bound of ``_three_body``, the post's reflections by the sum of each one's bound)."""
+    n = len(prep.z)
+    i_idx, j_idx, r, theta, a_pair = pairs_
+    i, j = i_idx[intra], j_idx[intra]
+    q1, q2 = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
+    E_u, err = E_pre, float(spent.get("neglected", 0.0) + spent.get("pairs", 0.0) + spent.get("host", 0.0))
+    if len(i):
+        e, *_, pe, _ = _pair_values("exact", 0, r[intra], a_pair[intra], q1, q2, theta[intra])
+        E_u += float(np.sum(e))
+        err += float(np.sum(pe))
+    if three is None:
+        err += _three_body(prep, qe, i_idx, j_idx, r, np.arange(n), g_tail, tb_cache)
+    else:  # the triples inside a cluster, left out of E_pre
+        groups = [np.flatnonzero(cluster_of == k) for k in np.unique(cluster_of)]
+        ci, cj, ck = _listed_inside(n, groups, i_idx, j_idx)
+        if len(ci):
+            E_u += three_body.energy(prep.z, prep.a, prep.Q - prep.Qhost, ci, cj, ck)[0]
+        err += spent.get("three-body", 0.0)
+    if "post" in spent:
+        err += spent["post"] if post is not None else float(np.sum(np.sqrt(post_b))) ** 2
+    return max(abs(E_u) - err, 0.0), abs(E_u) + err
 
 
 #: the method codes of the listed pairs (a positive code is the far-field series' order)

@@ -122,9 +122,9 @@ def energy(z, a, Q, ci, cj, ck):
     return E, grad, W, float(np.sum(tail_terms))
 
 
-def _mode_tail(x):
-    """sum_{m > MODES} |c_m| x^(m - 2), for x <= 1/2 (c_m grows as m^3)."""
-    m0 = MODES + 1
+def _mode_tail(x, top=MODES):
+    """sum_{m > top} |c_m| x^(m - 2), for x <= 1/2 (c_m grows as m^3)."""
+    m0 = top + 1
     first = abs(_coefficients(m0)) * x ** (m0 - 2)
     ratio = ((m0 + 1) / m0) ** 3 * x  # the largest ratio of successive terms beyond m0
     return np.where(ratio < 1, first / (1 - np.minimum(ratio, 0.999)), np.inf)
@@ -236,3 +236,138 @@ def rest_bound(a, qe, i_idx, j_idx, r, tail_row=0.0, t_tail=0.25, built=None):
     missing = n * float(qe.max()) ** 2 * ((f_inf + tau) * x**2 / (1 - x) - f_inf * x0**2 / (1 - x0))
     missing = max(missing, 0.0)
     return 2 * math.pi * (first + rest + missing)
+
+
+def mode_sums(z, a, Q, i_idx, j_idx, tail_budget=0.0):
+    """E_3 over every triple whose two pairs are listed, with its gradients, by sums over the
+    listed pairs for each mode (no list of triples).
+
+    With c_j = a_j^2 conj(Q_j) and A_p(i) = sum_j c_j (z_i - z_j)^-p over the j listed with
+    i, the sums over the pairs {j, k} of ``energy`` collapse for each mode m (p = m + 2) into
+
+        E_3 = sum_i sum_m pi m (m + 1)^2 a_i^(2m) (|A_p(i)|^2 - S_p(i)),
+        S_p(i) = sum_j |c_j|^2 |z_i - z_j|^-2p
+
+    (the product of the sums over j and k is every ordered pair, less j = k).  Gradient
+    (dE/dx + i dE/dy = 2 dE/dconj(z)) and W (dE = 2 Re(W dQ)) from the same sums with the
+    weights a_i^(2m) conj(A_p(i)).  O(pairs x modes).
+
+    Parameters
+    ----------
+    z : (N,) complex
+        Centres, no two equal (scaled lengths).
+    a : (N,) float
+        Radii.
+    Q : (N,) complex
+        Effective quadrupoles.
+    i_idx, j_idx : (P,) int
+        The listed pairs, each once.
+    tail_budget : float
+        The modes summed are the fewest (up to ``MODES``) whose tail bound is within this.
+
+    Returns
+    -------
+    E, grad, W, tail : as ``energy`` over those triples (``tail`` bounds the modes left out,
+    |base| <= a_i^4 w_ij w_ik summed by g_i^2 - h_i with x <= a_i^2 / r_min^2, and the
+    rounding, where |A_p|^2 - S_p may cancel).
+
+    Examples
+    --------
+    >>> z = np.array([0, 4, 1 + 5j]); a = np.ones(3); Q = np.array([0.01, 0.02j, -0.01])
+    >>> i, j = np.array([0, 0, 1]), np.array([1, 2, 2])
+    >>> ci, cj, ck = triples(3, i, j)
+    >>> bool(np.isclose(mode_sums(z, a, Q, i, j)[0], energy(z, a, Q, ci, cj, ck)[0], rtol=1e-12))
+    True
+    """
+    z, a, Q = np.asarray(z, complex), np.asarray(a, float), np.asarray(Q, complex)
+    i_idx, j_idx = np.asarray(i_idx, int), np.asarray(j_idx, int)
+    n = len(z)
+    grad, W = np.zeros(n, complex), np.zeros(n, complex)
+    if n < 3 or not len(i_idx):
+        return 0.0, grad, W, 0.0
+
+    def at_both(v_i, v_j):
+        """(N,) sums: v_i added at i, v_j at j, over the pairs."""
+        if np.iscomplexobj(v_i):
+            return at_both(v_i.real, v_j.real) + 1j * at_both(v_i.imag, v_j.imag)
+        return np.bincount(i_idx, v_i, n) + np.bincount(j_idx, v_j, n)
+
+    c = a**2 * np.conj(Q)
+    c2 = np.abs(c) ** 2
+    ac = np.abs(c)
+    d = z[i_idx] - z[j_idx]  # z_i - z_j; seen from j, -d
+    r2 = d.real**2 + d.imag**2
+    r4 = 1 / (r2 * r2)
+    g = at_both(ac[j_idx] * r4, ac[i_idx] * r4)  # sum_j |c_j| r^-4
+    h = at_both(c2[j_idx] * r4**2, c2[i_idx] * r4**2)
+    rmin2 = np.full(n, np.inf)
+    np.minimum.at(rmin2, i_idx, r2)
+    np.minimum.at(rmin2, j_idx, r2)
+    x = a**2 / rmin2
+    weight = a**4 * np.maximum(g**2 - h, 0.0)
+    top = next((m for m in range(2, MODES) if np.sum(weight * _mode_tail(x, m)) <= tail_budget), MODES)
+    tail = float(np.sum(weight * _mode_tail(x, top)))
+    inv = 1 / d
+    cinv = np.conj(inv)  # 1 / conj(d)
+    E = 0.0
+    eps = (
+        4
+        * max(np.bincount(i_idx, minlength=n).max(), np.bincount(j_idx, minlength=n).max())
+        * np.finfo(float).eps
+    )
+    rounding = 0.0
+    A = {}
+    pw = inv**3
+    for p in range(4, top + 4):  # A_p(i), to p = top + 3 (the gradient needs A_(p + 1))
+        pw = pw * inv
+        A[p] = at_both(c[j_idx] * pw, c[i_idx] * pw * (-1) ** p)
+    pw = inv**3
+    rp = r4 / r2  # r^-6
+    for m in range(2, top + 1):
+        p = m + 2
+        K = math.pi * m * (m + 1) ** 2
+        pw = pw * inv  # d^-p
+        rp = rp / r2  # r^-2p
+        a2m = a ** (2 * m)
+        S = at_both(c2[j_idx] * rp, c2[i_idx] * rp)
+        U = at_both(a2m[j_idx] * rp, a2m[i_idx] * rp)
+        E += K * float(np.sum(a2m * (np.abs(A[p]) ** 2 - S)))
+        M = g * rmin2 ** (-(m - 2) / 2)  # sum_j |c_j| r^-p
+        rounding += K * float(np.sum(a2m * ((2 * np.abs(A[p]) + eps * M) * eps * M + eps * S)))
+        w = a2m * np.conj(A[p])
+        # B(l) = sum_i w_i (z_l - z_i)^-(p + 1), C(l) = sum_i w_i (z_l - z_i)^-p (z_l - z_i = d at l = i)
+        pw1 = pw * inv
+        B = at_both(w[j_idx] * pw1, w[i_idx] * pw1 * (-1) ** (p + 1))
+        Cm = at_both(w[j_idx] * pw, w[i_idx] * pw * (-1) ** p)
+        # T1 = sum_j |c_j|^2 r^-2p / conj(z_l - z_j), T2 the same with a_j^(2m)
+        rc_ = rp * cinv
+        T1 = at_both(c2[j_idx] * rc_, -c2[i_idx] * rc_)
+        T2 = at_both(a2m[j_idx] * rc_, -a2m[i_idx] * rc_)
+        sign = (-1.0) ** p
+        grad += (
+            2
+            * K
+            * p
+            * (-a2m * A[p] * np.conj(A[p + 1]) + np.conj(c) * np.conj(-sign * B) + a2m * T1 + c2 * T2)
+        )
+        W += a**2 * K * (np.conj(sign * Cm) - c * U)
+    return E, grad, W, tail + rounding
+
+
+def inside(groups):
+    """(centre, one, other) of every triple whose three particles are in one group."""
+    out = [], [], []
+    for grp in groups:
+        grp = np.asarray(grp, int)
+        if len(grp) < 3:
+            continue
+        for pos, i in enumerate(grp):
+            others = np.delete(grp, pos)
+            p, q = np.triu_indices(len(others), 1)
+            out[0].append(np.full(len(p), i))
+            out[1].append(others[p])
+            out[2].append(others[q])
+    if not out[0]:
+        e = np.zeros(0, int)
+        return e, e, e
+    return tuple(np.concatenate(v) for v in out)
