@@ -312,7 +312,7 @@ def test_unlisted_tail_gradient_bound_covers_every_pair_beyond_the_radius():
     z = (g[:, None] + 1j * g[None, :]).ravel()
     z = z[np.abs(z) < 50]
     n, rc = len(z), 10.0
-    prep = SimpleNamespace(z=z, a=np.ones(n), inner=np.ones(n), sums={})
+    prep = SimpleNamespace(z=z, a=np.ones(n), inner=np.ones(n), sums={}, shift=0.0)
     rng = np.random.default_rng(5)
     Q = 0.01 * np.exp(1j * rng.uniform(0, np.pi, n))
     q = np.abs(Q)

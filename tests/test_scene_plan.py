@@ -72,3 +72,41 @@ def test_a_bad_skin_is_one_error_naming_it():
             compile(s, skin=bad)
         with pytest.raises(SceneError, match="skin"):
             run(s, 1.0, skin=bad, progress=False)
+
+
+def test_plan_tail_sums_hold_for_every_move_within_the_skin():
+    """200 disks around a post (pairs beyond the neighbour radius left to the tail sums): the
+    plan's cell sums, taken once for the worst case inside the skin, bound the true sums over
+    the centres beyond rc after random moves of up to the skin (and moves that bring every
+    pair closer, a contraction about the crowd's centre); the planned model at the moved
+    positions is within its bound of a fresh compile at 4e-6."""
+    from capsym.scene.benchmark import A, crowd
+    from capsym.scene.compile import _POWERS
+
+    s = crowd(200)
+    skin = A / 2
+    m = compile(s, tol=1e-5, relative=True, skin=skin)
+    rc = m.plan["rc"]
+    assert rc < m.plan["span"] and m.plan["sums"]  # the tail is in use
+    sums = m.plan["sums"][rc]
+    start = np.array([p.shape.centre for p in s.particles])
+    centre = start.mean(axis=0)
+    rng = np.random.default_rng(7)
+    steps = []
+    for _ in range(2):
+        step = rng.normal(size=start.shape)
+        steps.append(step / np.hypot(*step.T)[:, None] * rng.uniform(0, 1, (len(start), 1)) * skin * 0.999)
+    inward = centre - start
+    steps.append(inward / np.hypot(*inward.T)[:, None] * skin * 0.999)
+    for step in steps:
+        z = ((start + step) / A) @ np.array([1, 1j])
+        r = np.abs(z[:, None] - z[None, :])
+        far = r > rc
+        for p in _POWERS:
+            true = np.max(np.sum(np.where(far, r, np.inf) ** -float(p), axis=1))
+            assert true <= sums[float(p)]
+        moved = s.moved(start + step, np.zeros(len(start)))
+        planned = compile(moved, tol=1e-5, relative=True, plan=m.plan)
+        tight = compile(moved, tol=4e-6, relative=True)
+        assert abs(planned.energy() - tight.energy()) <= planned.error_bound + tight.error_bound
+        assert planned.error_bound <= 1e-5 * abs(planned.energy())

@@ -243,7 +243,8 @@ def _prepare(scene: Scene, ell: float, lc_log: bool) -> _Prep:
     Qok = [_quadrupole(p) for p in ps]
     Q = np.array([q for q, _ in Qok]) / ell
     ok = np.array([k for _, k in Qok])
-    amp = np.array([_data_size(p) for p in ps]) / ell
+    # the largest height matters only where the pair law does not apply (``np.where(ok, ...)``)
+    amp = np.array([0.0 if k else _data_size(p) for p, k in zip(ps, ok, strict=True)]) / ell
     inner = np.array([p.shape.area / (math.pi * p.shape.size) for p in ps]) / ell
     qh = _host_quadrupole(z, a, scene.interface, ell, lc_log)
     iface = scene.interface
@@ -409,9 +410,10 @@ def _packing(prep, rc, p):
     if rc not in prep.sums:
         # centres beyond rc now were beyond rc - shift, and r >= r0 rc / (rc + shift) for them:
         # sum r^-p <= (1 + shift / rc)^p sum_{r0 > rc - shift} r0^-p, for any moves within the skin
-        inner = rc - prep.shift
-        raw = tail_sums.beyond(prep.z, inner, _POWERS) if inner > 0 else {}
-        prep.sums[rc] = {q: v * (1 + prep.shift / rc) ** q for q, v in raw.items()}
+        shift = prep.shift
+        r0 = rc - shift
+        raw = tail_sums.beyond(prep.z, r0, _POWERS) if r0 > 0 else {}
+        prep.sums[rc] = {q: v * (1 + shift / rc) ** q for q, v in raw.items()}
     cells = prep.sums[rc].get(float(p), math.inf)
     return min(dense, len(prep.z) / rc**p, cells)
 
@@ -1237,7 +1239,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             "post": post is not None,
             "host modes radius": hi_radius,
             "method": method,
-            "sums": dict(prep.sums) if plan is None else plan["sums"],
+            "sums": ({rc: prep.sums[rc]} if rc in prep.sums else {}) if plan is None else plan["sums"],
         },
     )
 

@@ -180,20 +180,28 @@ def direct(z, a, D, centre, i_idx, j_idx):
     n_all = len(z)
     modes = D.shape[1] - 1
     E = 0.0
-    grad = np.zeros(n_all, complex)
-    W = np.zeros(n_all, complex)
     w = z - centre
+    grad_parts, W_parts = [], []  # per pair, summed into the particles once at the end
     for src, end in ((i_idx, j_idx), (j_idx, i_idx)):
         d = z[end] - z[src]
         inv = 1 / d
         wk, wj = np.conj(w[end]), np.conj(w[src])
+        ge_sum = np.zeros(len(d), complex)
+        gs_sum = np.zeros(len(d), complex)
+        We_sum = np.zeros(len(d), complex)
+        Ws_sum = np.zeros(len(d), complex)
+        inv_p = {4: inv**4}
+        for p in range(5, 2 * modes + 1):
+            inv_p[p] = inv_p[p - 1] * inv
+        a_end = {m: a[end] ** m for m in range(2, modes + 1)}
+        a_src = {m: a[src] ** m for m in range(2, modes + 1)}
         for m in range(2, modes + 1):
             for n in range(2, modes + 1):
                 if m == n == 2:
                     continue
                 p = n + m
                 K = -math.pi * m * (-1) ** m * math.comb(n + m - 1, m)
-                geo = K * a[end] ** m * a[src] ** n * inv**p
+                geo = K * a_end[m] * a_src[n] * inv_p[p]
                 G = np.conj(D[end, m]) * np.conj(D[src, n]) * geo
                 E += float(np.sum(G.real))
                 ge = np.conj(-p * G * inv)
@@ -202,13 +210,21 @@ def direct(z, a, D, centre, i_idx, j_idx):
                     ge = ge - m * G / wk
                 if n >= 3:
                     gs = gs - n * G / wj
-                np.add.at(grad, end, ge)
-                np.add.at(grad, src, gs)
+                ge_sum += ge
+                gs_sum += gs
                 if m == 2:  # E = Re(G), G linear in conj(Q_end): dE/dQ_end = conj(G / conj(Q_end)) / 2
-                    np.add.at(W, end, np.conj(np.conj(D[src, n]) * geo) / 2)
+                    We_sum += np.conj(np.conj(D[src, n]) * geo) / 2
                 if n == 2:
-                    np.add.at(W, src, np.conj(np.conj(D[end, m]) * geo) / 2)
-    return E, grad, W
+                    Ws_sum += np.conj(np.conj(D[end, m]) * geo) / 2
+        grad_parts += [(end, ge_sum), (src, gs_sum)]
+        W_parts += [(end, We_sum), (src, Ws_sum)]
+
+    def gather(parts):
+        idx = np.concatenate([k for k, _ in parts])
+        v = np.concatenate([x for _, x in parts])
+        return np.bincount(idx, v.real, n_all) + 1j * np.bincount(idx, v.imag, n_all)
+
+    return E, gather(grad_parts), gather(W_parts)
 
 
 def direct_tail(a, qe, i_idx, j_idx, r, L, s, modes=DIRECT_MODES):

@@ -99,12 +99,14 @@ def beyond(z, rc: float, powers, *, weights=None, each: bool = False) -> dict:
         held = inside.astype(float) @ count
         extra = np.maximum(held - near[start : start + _BLOCK], 0.0) + 8 * np.finfo(float).eps * held
         inv2 = np.where(inside, 0.0, 1 / np.maximum(d2, rc * rc))  # the other cells, each at its box
-        inv = {2.0: inv2}
+        # even powers by products (a float power is slow), odd ones with one square root
+        even, root = {1: inv2}, np.sqrt(inv2) if any(int(p) % 2 for p in powers) else None
+        for k in range(2, max(int(p) // 2 for p in powers) + 1):
+            even[k] = even[k - 1] * inv2 if k - 1 in even else inv2**k
         for p in powers:
-            if p not in inv:  # even powers by squaring, odd ones with one square root
-                k = int(p) // 2
-                inv[p] = inv2**k if p == 2 * k else inv2**k * np.sqrt(inv2)
-            best[p][start : start + _BLOCK] = inv[p] @ count + extra * rc**-p
+            k = int(p) // 2
+            mat = even[k] if int(p) % 2 == 0 else even[k] * root
+            best[p][start : start + _BLOCK] = mat @ count + extra * rc**-p
     # the rounding of m positive terms: at most 2 (m + 2) eps of the sum
     grow = 1 + 2 * (m + 2) * np.finfo(float).eps
     return {p: v * grow if each else float(v.max()) * grow for p, v in best.items()}
