@@ -63,9 +63,20 @@ def reference(scene: Scene) -> float:
     return sol.energy * scene.gamma * ell**2
 
 
+def moved(scene: Scene, distance: float, seed: int = 1) -> Scene:
+    """The scene with every particle moved by up to ``distance`` (m) in a random direction."""
+    rng = np.random.default_rng(seed)
+    start = np.array([p.shape.centre for p in scene.particles])
+    step = rng.normal(size=start.shape)
+    step *= distance * rng.uniform(0, 1, (len(start), 1)) / np.hypot(*step.T)[:, None]
+    return scene.moved(start + step, np.zeros(len(start)))
+
+
 def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
-    """Compiled (fresh, and re-evaluated with its plan, as along a trajectory) against naive:
-    CPU seconds for the energy and the forces, errors against the solver where feasible."""
+    """Compiled against naive: CPU seconds of the compile (its planning and its first
+    evaluation, with a skin of a/2 as a trajectory uses), of the re-evaluation of energy and
+    forces with its plan at positions moved by up to the skin (what each step of a trajectory
+    pays), and of the naive model; errors against the solver where feasible."""
     from capsym.bench import _table
 
     clock = time.process_time  # CPU: the machine's two cores are shared
@@ -76,32 +87,21 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
         e_naive, _ = naive(scene)
         t_naive = clock() - t
         ref = reference(scene) if n <= 10 else None
+        step = moved(scene, 0.999 * A / 2)
         for tol in tols:
             t = clock()
             try:
-                m = compile(scene, tol=tol, relative=True)
+                m = compile(scene, tol=tol, relative=True, skin=A / 2)
                 e, _ = m.energy(), m.forces()
             except Unreachable as err:
-                unreachable = f"unreachable: {err.relative:.1e}"
-                rows.append(
-                    [
-                        str(n),
-                        f"{tol:g}",
-                        f"{clock() - t:.3g}",
-                        "-",
-                        f"{t_naive:.3g}",
-                        "-",
-                        "-",
-                        "-",
-                        unreachable,
-                        "-",
-                    ]
-                )
+                row = [str(n), f"{tol:g}", f"{clock() - t:.3g}", "-", "-", f"{t_naive:.3g}", "-", "-", "-"]
+                rows.append([*row, f"unreachable: {err.relative:.1e}", "-"])
                 continue
             t_c = clock() - t
+            split = f"{m.timings['plan CPU (s)']:.2g} + {m.timings['evaluate CPU (s)']:.2g}"
             t = clock()
-            planned = compile(scene, tol=tol, relative=True, plan=m.plan)
-            planned.energy(), planned.forces()
+            again = compile(step, tol=tol, relative=True, plan=m.plan)
+            again.energy(), again.forces()
             t_p = clock() - t
             err_c = "-" if ref is None else f"{abs(e - ref) / abs(ref):.1e}"
             err_n = "-" if ref is None else f"{abs(e_naive - ref) / abs(ref):.1e}"
@@ -110,25 +110,27 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
                     str(n),
                     f"{tol:g}",
                     f"{t_c:.3g}",
+                    split,
                     f"{t_p:.3g}",
                     f"{t_naive:.3g}",
                     f"{t_naive / t_c:.2g} / {t_naive / t_p:.2g}",
                     err_c,
                     err_n,
-                    f"{m.error_bound / abs(e):.1e}",
+                    f"{m.error_bound / abs(e):.1e} / {again.error_bound / abs(again.energy()):.1e}",
                     f"{abs(e - e_naive) / abs(e):.1e}",
                 ]
             )
     head = [
         "N",
         "tol (rel.)",
-        "compiled CPU s",
-        "with its plan CPU s",
+        "compile CPU s",
+        "plan + first evaluation",
+        "moved, with its plan CPU s",
         "naive CPU s",
-        "speed-up (fresh / plan)",
+        "speed-up (compile / step)",
         "compiled err vs solve",
         "naive err vs solve",
-        "bound (rel.)",
+        "bound (rel.; compiled / moved)",
         "compiled - naive (rel.)",
     ]
     return _table(head, rows)

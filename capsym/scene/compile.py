@@ -638,7 +638,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         raise SceneError(f"tol: a relative tolerance must be < 1; got {tol}")
     if isinstance(skin, bool) or not isinstance(skin, int | float) or not (math.isfinite(skin) and skin >= 0):
         raise SceneError(f"skin: expected a distance >= 0 (m); got {skin!r}")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     sizes = np.array([p.shape.size for p in scene.particles])
     ell = float(sizes.min())
     unit = scene.gamma * ell**2
@@ -868,6 +868,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
     # floor on what this scene can reach, whatever the tolerance)
     fitted = {"three-body": True, "post": True, "host": True}
     host_floor = 0.0  # the host modes' bound (the log-versus-Bessel gap is not a floor)
+    host_all = math.inf
     searched = three is None and plan is None
     if searched:
         fitted["three-body"] = False
@@ -970,6 +971,8 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         ):
             if near.any() and math.isfinite(b):
                 b += host_modes.direct_tail(prep.a, qe, i_idx[near], j_idx[near], r[near], L_post, s_post)
+            if r_hi == 0.0:
+                host_all = b  # nothing computed: a bound on all the host modes' interactions
             if b < best[0] or plan is not None:
                 best, hi_radius = (b, near), r_hi
             if b <= share["host"] * 0.5:
@@ -989,6 +992,27 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             if near.any():
                 hi = (c, s_post, near)
     in_cluster = cluster_of[i_idx] == cluster_of[j_idx]
+    if (
+        plan is None
+        and _EARLY_CHECK
+        and relative
+        and not groups
+        and far.all()
+        and "three-body" in alternatives
+    ):
+        # before the evaluation: what no choice removes against an upper bound on |E|, from
+        # the host terms and bounds on the magnitude of everything else
+        floor0 = {k: alternatives.get(k, 0.0) for k in ("three-body", "post") if not fitted[k]}
+        floor0["host"] = 0.0 if fitted["host"] else host_floor
+        floor0 = {k: v for k, v in floor0.items() if v > 0}
+        E_hi = abs(float(np.sum(E_host))) + float(np.sum(bound)) + (0.0 if rc >= span else _tail(prep, rc))
+        E_hi += alternatives["three-body"] + three_body.leading_bound(
+            prep.a, qe, i_idx, j_idx, r, np.zeros(len(r), bool), g_tail
+        )
+        if isinstance(iface, Micropost):
+            E_hi += float(np.sum(np.sqrt(post_b))) ** 2 + host_all
+        if math.isfinite(E_hi) and sum(floor0.values()) > tol * E_hi * (1 + 1e-9):
+            raise _unreachable(tol, relative, floor0, unit, (0.0, E_hi), floor=True, estimated="evaluation")
     if three is None:
         spent["three-body"] = _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail, tb_cache)
     else:  # every triple of listed pairs, less those inside a cluster (solved)
@@ -1002,7 +1026,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         spent["three-body"] = three["rest"] + three["uncomputed"] + mode_tail
         deg = np.bincount(np.concatenate([i_idx, j_idx]), minlength=n)
         n_triples = int(np.sum(deg * (deg - 1) // 2)) - len(ci)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
 
     # pairs kept: series at the lowest order within each pair's share, else exact
     kept = ~neglected & ~in_cluster
@@ -1178,7 +1202,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         }
         for k, v in fparts.items()
     }
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), time.process_time()
     if plan is not None and bound > (tol * abs(E) if relative else tol_abs) * (1 + 1e-9):
         raise StalePlan("the plan's choices no longer meet the tolerance here")
     if (
@@ -1223,7 +1247,12 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
         pairs=pair_info,
         host=host_info,
         clusters=clusters,
-        timings={"plan (s)": t1 - t0, "evaluate (s)": t2 - t1},
+        timings={
+            "plan (s)": t1 - t0,
+            "evaluate (s)": t2 - t1,
+            "plan CPU (s)": c1 - c0,
+            "evaluate CPU (s)": c2 - c1,
+        },
         plan={
             "z": prep.z.copy() if plan is None else plan["z"],
             "skin": float(skin) if plan is None else plan["skin"],
@@ -1268,7 +1297,8 @@ def _unreachable(tol, relative, parts, unit, E_range=None, floor=False, estimate
         hi = E_range[1]
         rel = bound / hi
         if estimated:
-            text += f", at least {rel:.2g} of the energy (|E| <= {hi * unit:.3g} J, bounded before any cluster solve)"
+            before = "any cluster solve" if estimated is True else f"the {estimated}"
+            text += f", at least {rel:.2g} of the energy (|E| <= {hi * unit:.3g} J, bounded before {before})"
         else:
             text += f", {'at least ' if floor else ''}{rel:.2g} of the energy"
     largest = max(parts, key=parts.get)
