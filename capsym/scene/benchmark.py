@@ -33,19 +33,28 @@ def crowd(n: int, spacing: float = 40.0, seed: int = 0) -> Scene:
 
 
 def naive(scene: Scene):
-    """Energy (J) and forces: every host term, every pair by the exact pair solution."""
+    """Energy (J) and forces (N): every host term, every pair by the exact pair solution
+    (``capsym.pair``'s free solution, which takes the far-field series only where it equals
+    the modal sum to 3e-14), with no bound and no three-body, post or host-mode terms.
+
+    The forces are the gradient of that energy: each pair's through its geometry and through
+    both effective quadrupoles Q - Q_host, which move with the host's field."""
     ell = min(p.shape.size for p in scene.particles)
     prep = _prepare(scene, ell, True)
     E_host, F, _, _, _ = _host_terms(prep, scene, ell, math.inf)
-    i, j = np.triu_indices(len(prep.z), 1)
+    n = len(prep.z)
+    i, j = np.triu_indices(n, 1)
     d = prep.z[j] - prep.z[i]
     q1, q2 = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
-    e, dr, dth, *_ = _pair_values("exact", 0, np.abs(d), prep.a[i], q1, q2, np.angle(d))
+    e, dr, dth, W1, W2, *_ = _pair_values("exact", 0, np.abs(d), prep.a[i], q1, q2, np.angle(d))
     u = np.exp(1j * np.angle(d))
     g = dr * u + dth * 1j * u / np.abs(d)
-    F = F.copy()
-    np.add.at(F, j, -g)
-    np.add.at(F, i, g)
+    F = F.copy() - np.bincount(j, g.real, n) - 1j * np.bincount(j, g.imag, n)
+    F += np.bincount(i, g.real, n) + 1j * np.bincount(i, g.imag, n)
+    for W, k in ((W1, i), (W2, j)):  # dE/dx_k = 2 Re(W_k dQe_k/dx), dQe/dx = -dQhost/dx
+        fx = 2 * np.real(W * prep.dQhost[k, 0])
+        fy = 2 * np.real(W * prep.dQhost[k, 1])
+        F += np.bincount(k, fx, n) + 1j * np.bincount(k, fy, n)
     unit = scene.gamma * ell**2
     return (float(np.sum(E_host)) + float(np.sum(e))) * unit, np.column_stack([F.real, F.imag]) * unit / ell
 
