@@ -110,32 +110,18 @@ def _listed(z, c, i_idx, j_idx, powers):
 
 def _direct(z, c, i_idx, j_idx):
     n = len(z)
-    p4, p5 = np.zeros(n, complex), np.zeros(n, complex)
-    mag4, mag5 = np.zeros(n), np.zeros(n)
-    ac = np.abs(c)
-    # each pair once: a block of rows against the columns from its first row on, the terms
-    # added at both ends ((z_j - z_i)^-p = (-1)^p (z_i - z_j)^-p)
+    p4, p5 = np.empty(n, complex), np.empty(n, complex)
+    mag4, mag5 = np.empty(n), np.empty(n)
     for s in range(0, n, _BLOCK):
+        d = z[s : s + _BLOCK, None] - z[None, :]
         rows = np.arange(s, min(s + _BLOCK, n))
-        d = z[rows, None] - z[None, s:]
-        below = np.arange(len(rows))[:, None] >= np.arange(n - s)[None, :]  # j <= i: not a pair here
-        d[below] = 1.0
-        r2inv = 1 / (d.real**2 + d.imag**2)
-        r2inv[below] = 0.0
-        inv = np.conj(d) * r2inv  # 1 / d
-        inv2 = inv * inv
-        inv4 = inv2 * inv2
-        inv5 = inv4 * inv
-        r4 = r2inv * r2inv  # |d|^-4, |d|^-5 in real arithmetic
-        r5 = r4 * np.sqrt(r2inv)
-        p4[rows] += inv4 @ c[s:]
-        p5[rows] += inv5 @ c[s:]
-        p4[s:] += c[rows] @ inv4
-        p5[s:] -= c[rows] @ inv5
-        mag4[rows] += r4 @ ac[s:]
-        mag5[rows] += r5 @ ac[s:]
-        mag4[s:] += ac[rows] @ r4
-        mag5[s:] += ac[rows] @ r5
+        d[rows - s, rows] = np.inf  # no self term
+        inv = 1 / d
+        inv4 = (inv * inv) ** 2
+        p4[rows] = inv4 @ c
+        p5[rows] = (inv4 * inv) @ c
+        mag4[rows] = np.abs(inv4) @ np.abs(c)
+        mag5[rows] = np.abs(inv4 * inv) @ np.abs(c)
     l4, l5 = _listed(z, c, i_idx, j_idx, (4, 5))
     # rounding of N terms and of the listed ones taken off: a few eps of the magnitudes each
     eps = 8 * n * np.finfo(float).eps
