@@ -262,3 +262,26 @@ def test_mode_sums_with_fewer_modes_within_their_tail_bound_against_mpmath():
         E, _, _, tail = tb.mode_sums(z, a, Q, i, j, budget)
         assert abs(E - exact) <= tail
         assert tail <= max(budget, 1e4 * abs(E - exact), 1e-15 * abs(exact))
+
+
+def test_mode_sums_less_the_triples_inside_clusters():
+    """What the compiler subtracts for clusters solved whole: the mode sums less the listed
+    triples inside a group equal the sum over the triples not all in one group."""
+    from scipy.spatial import cKDTree
+
+    from capsym.scene.compile import _labels, _listed_inside
+
+    rng = np.random.default_rng(3)
+    n = 40
+    z = _crowd_z(n, 6.0, rng)
+    a, Q = np.ones(n), 0.05 * (rng.normal(size=n) + 1j * rng.normal(size=n))
+    i, j = cKDTree(np.column_stack([z.real, z.imag])).query_pairs(20.0, output_type="ndarray").T
+    groups = [[0, 3, 5, 7, 9, 12], [2, 4, 11]]
+    label = _labels(n, groups)
+    ci, cj, ck = tb.triples(n, i, j)
+    outside = ~((label[ci] == label[cj]) & (label[ci] == label[ck]))
+    assert not outside.all()
+    expected = tb.energy(z, a, Q, ci[outside], cj[outside], ck[outside])[0]
+    E, _, _, tail = tb.mode_sums(z, a, Q, i, j)
+    E_in = tb.energy(z, a, Q, *_listed_inside(n, groups, i, j))[0]
+    assert abs(E - E_in - expected) <= 1e-12 * abs(expected) + tail
