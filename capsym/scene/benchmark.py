@@ -9,7 +9,7 @@ import numpy as np
 
 from capsym.meniscus import Circle, Particle, quadrupole, solve
 from capsym.meniscus import Micropost as PostHost
-from capsym.scene.compile import _host_terms, _pair_values, _prepare, compile
+from capsym.scene.compile import Unreachable, _host_terms, _pair_values, _prepare, compile
 from capsym.scene.model import Micropost, Scene
 
 A, RM, PSI, H = 5e-6, 1e-4, 0.28, 25e-9
@@ -33,19 +33,28 @@ def crowd(n: int, spacing: float = 40.0, seed: int = 0) -> Scene:
 
 
 def naive(scene: Scene):
-    """Energy (J) and forces: every host term, every pair by the exact pair solution."""
+    """Energy (J) and forces (N): every host term, every pair by the exact pair solution
+    (``capsym.pair``'s free solution, which takes the far-field series only where it equals
+    the modal sum to 3e-14), with no bound and no three-body, post or host-mode terms.
+
+    The forces are the gradient of that energy: each pair's through its geometry and through
+    both effective quadrupoles Q - Q_host, which move with the host's field."""
     ell = min(p.shape.size for p in scene.particles)
     prep = _prepare(scene, ell, True)
     E_host, F, _, _, _ = _host_terms(prep, scene, ell, math.inf)
-    i, j = np.triu_indices(len(prep.z), 1)
+    n = len(prep.z)
+    i, j = np.triu_indices(n, 1)
     d = prep.z[j] - prep.z[i]
     q1, q2 = prep.Q[i] - prep.Qhost[i], prep.Q[j] - prep.Qhost[j]
-    e, dr, dth, *_ = _pair_values("exact", 0, np.abs(d), prep.a[i], q1, q2, np.angle(d))
+    e, dr, dth, W1, W2, *_ = _pair_values("exact", 0, np.abs(d), prep.a[i], q1, q2, np.angle(d))
     u = np.exp(1j * np.angle(d))
     g = dr * u + dth * 1j * u / np.abs(d)
-    F = F.copy()
-    np.add.at(F, j, -g)
-    np.add.at(F, i, g)
+    F = F.copy() - np.bincount(j, g.real, n) - 1j * np.bincount(j, g.imag, n)
+    F += np.bincount(i, g.real, n) + 1j * np.bincount(i, g.imag, n)
+    for W, k in ((W1, i), (W2, j)):  # dE/dx_k = 2 Re(W_k dQe_k/dx), dQe/dx = -dQhost/dx
+        fx = 2 * np.real(W * prep.dQhost[k, 0])
+        fy = 2 * np.real(W * prep.dQhost[k, 1])
+        F += np.bincount(k, fx, n) + 1j * np.bincount(k, fy, n)
     unit = scene.gamma * ell**2
     return (float(np.sum(E_host)) + float(np.sum(e))) * unit, np.column_stack([F.real, F.imag]) * unit / ell
 
@@ -63,9 +72,20 @@ def reference(scene: Scene) -> float:
     return sol.energy * scene.gamma * ell**2
 
 
+def moved(scene: Scene, distance: float, seed: int = 1) -> Scene:
+    """The scene with every particle moved by up to ``distance`` (m) in a random direction."""
+    rng = np.random.default_rng(seed)
+    start = np.array([p.shape.centre for p in scene.particles])
+    step = rng.normal(size=start.shape)
+    step *= distance * rng.uniform(0, 1, (len(start), 1)) / np.hypot(*step.T)[:, None]
+    return scene.moved(start + step, np.zeros(len(start)))
+
+
 def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
-    """Compiled (fresh, and re-evaluated with its plan, as along a trajectory) against naive:
-    CPU seconds for the energy and the forces, errors against the solver where feasible."""
+    """Compiled against naive: CPU seconds of the compile (its planning and its first
+    evaluation, with a skin of a/2 as a trajectory uses), of the re-evaluation of energy and
+    forces with its plan at positions moved by up to the skin (what each step of a trajectory
+    pays), and of the naive model; errors against the solver where feasible."""
     from capsym.bench import _table
 
     clock = time.process_time  # CPU: the machine's two cores are shared
@@ -76,33 +96,21 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
         e_naive, _ = naive(scene)
         t_naive = clock() - t
         ref = reference(scene) if n <= 10 else None
+        step = moved(scene, 0.999 * A / 2)
         for tol in tols:
             t = clock()
             try:
-                m = compile(scene, tol=tol, relative=True)
+                m = compile(scene, tol=tol, relative=True, skin=A / 2)
                 e, _ = m.energy(), m.forces()
-            except ValueError as err:
-                achieved = float(str(err).split("achieved is ")[1].split(" J")[0])
-                unreachable = f"unreachable: {achieved / abs(e_naive):.1e}"
-                rows.append(
-                    [
-                        str(n),
-                        f"{tol:g}",
-                        f"{clock() - t:.3g}",
-                        "-",
-                        f"{t_naive:.3g}",
-                        "-",
-                        "-",
-                        "-",
-                        unreachable,
-                        "-",
-                    ]
-                )
+            except Unreachable as err:
+                row = [str(n), f"{tol:g}", f"{clock() - t:.3g}", "-", "-", f"{t_naive:.3g}", "-", "-", "-"]
+                rows.append([*row, f"unreachable: {err.relative:.1e}", "-"])
                 continue
             t_c = clock() - t
+            split = f"{m.timings['plan CPU (s)']:.2g} + {m.timings['evaluate CPU (s)']:.2g}"
             t = clock()
-            planned = compile(scene, tol=tol, relative=True, plan=m.plan)
-            planned.energy(), planned.forces()
+            again = compile(step, tol=tol, relative=True, plan=m.plan)
+            again.energy(), again.forces()
             t_p = clock() - t
             err_c = "-" if ref is None else f"{abs(e - ref) / abs(ref):.1e}"
             err_n = "-" if ref is None else f"{abs(e_naive - ref) / abs(ref):.1e}"
@@ -111,25 +119,27 @@ def scene_table(sizes=(10, 100, 1000), tols=(1e-6, 1e-9)) -> str:
                     str(n),
                     f"{tol:g}",
                     f"{t_c:.3g}",
+                    split,
                     f"{t_p:.3g}",
                     f"{t_naive:.3g}",
                     f"{t_naive / t_c:.2g} / {t_naive / t_p:.2g}",
                     err_c,
                     err_n,
-                    f"{m.error_bound / abs(e):.1e}",
+                    f"{m.error_bound / abs(e):.1e} / {again.error_bound / abs(again.energy()):.1e}",
                     f"{abs(e - e_naive) / abs(e):.1e}",
                 ]
             )
     head = [
         "N",
         "tol (rel.)",
-        "compiled CPU s",
-        "with its plan CPU s",
+        "compile CPU s",
+        "plan + first evaluation",
+        "moved, with its plan CPU s",
         "naive CPU s",
-        "speed-up (fresh / plan)",
+        "speed-up (compile / step)",
         "compiled err vs solve",
         "naive err vs solve",
-        "bound (rel.)",
+        "bound (rel.; compiled / moved)",
         "compiled - naive (rel.)",
     ]
     return _table(head, rows)
