@@ -23,7 +23,9 @@ class Check(enum.Enum):
     """The kinds of evidence a step can carry, strongest first."""
 
     PREMISE = "premise"
+    DEFINITION = "definition"
     IDENTITY = "symbolic identity"
+    BY_RESULT = "by result"
     INTEGRAL = "exact integral"
     SERIES = "series to stated order"
     NUMERIC = "numeric spot check"
@@ -31,9 +33,16 @@ class Check(enum.Enum):
 
     @property
     def is_proof(self) -> bool:
-        """A numeric spot check is evidence, never a proof; a premise is assumed; a step
-        whose sides SymPy built identical (one computed from the other) checks nothing."""
-        return self in (Check.IDENTITY, Check.INTEGRAL, Check.SERIES)
+        """A numeric spot check is evidence, never a proof; a premise is assumed and a
+        definition chosen; a step whose sides SymPy built identical (one computed from the
+        other) checks nothing.  A step by a result is an identity once that result's
+        relation is substituted: a proof relative to the result, which it uses."""
+        return self in (Check.IDENTITY, Check.BY_RESULT, Check.INTEGRAL, Check.SERIES)
+
+    @property
+    def is_stated(self) -> bool:
+        """A premise or a definition: stated, not checked, and listed among the premises."""
+        return self in (Check.PREMISE, Check.DEFINITION)
 
 
 class CheckFailed(Exception):
@@ -110,24 +119,45 @@ def bound_violations(expr: sp.Basic) -> list[str]:
 
 
 def _rename_bound(expr: sp.Basic) -> sp.Basic:
-    """Each bound variable of a sum, product or integral renamed to a fresh dummy with the
-    assumptions its range implies, so no rewrite can confuse it with a free symbol of the
-    same name or use an assumption the range does not support."""
+    """Each bound variable of a definite sum, product or integral renamed to a dummy with
+    the assumptions its range implies, so no rewrite can confuse it with a free symbol of
+    the same name or use an assumption the range does not support.
 
-    def rename(e):
-        mapping, limits = {}, []
-        variables = [lim[0] for lim in e.limits]
-        if not all(isinstance(v, sp.Symbol) for v in variables):
+    The renaming is canonical (alpha-equivalence): the dummy depends only on the kind of
+    the binder, how many binders enclose it and its bounds, so two integrals over the same
+    range that differ only in the name of their variable become the same expression, and
+    integrals over different ranges never share a variable.  Binders at the same depth
+    have disjoint scopes, so sharing a dummy between them captures nothing; a binder
+    inside another is one level deeper and gets a dummy of its own.  The variable of an
+    indefinite integral is free in its value and is never renamed.
+    """
+    dummies: dict[tuple, sp.Dummy] = {}
+
+    def walk(e: sp.Basic, depth: int) -> sp.Basic:
+        if not isinstance(e, sp.Basic) or not e.args:
             return e
-        for k, lim in enumerate(e.limits):
-            # a bound may name the variables of the sums outside it (later limits) only
-            outer = {v: mapping.get(v, v) for v in variables[k + 1 :]}
-            bounds = tuple(b.xreplace(outer) for b in lim[1:])
-            mapping[lim[0]] = _bound_dummy(e, (lim[0], *bounds))
-            limits.append((mapping[lim[0]], *bounds))
-        return e.func(e.function.xreplace(mapping), *limits)
+        if (
+            isinstance(e, _LIMITED)
+            and all(isinstance(lim[0], sp.Symbol) and len(lim) == 3 for lim in e.limits)
+        ):
+            mapping, limits = {}, [None] * len(e.limits)
+            level = depth
+            for k in reversed(range(len(e.limits))):  # outermost first: a bound may name outer ones
+                var, lower, upper = e.limits[k]
+                lower, upper = (walk(b.xreplace(mapping), level) for b in (lower, upper))
+                key = (type(e).__name__, level, lower, upper)
+                if key not in dummies:
+                    dummy = _bound_dummy(e, (var, lower, upper))
+                    dummies[key] = dummy
+                mapping[var] = dummies[key]
+                limits[k] = (dummies[key], lower, upper)
+                level += 1
+            # the body's own binders rename what they bind after this one (shadowing holds)
+            return e.func(walk(e.function.xreplace(mapping), level), *limits)
+        args = tuple(walk(a, depth) for a in e.args)
+        return e.func(*args) if args != e.args else e
 
-    return expr.replace(lambda e: isinstance(e, _LIMITED), rename)
+    return walk(sp.sympify(expr), 0)
 
 
 def _nonfinite(expr: sp.Basic) -> bool:
@@ -220,6 +250,35 @@ def _sum_terms_zero(expr: sp.Expr) -> bool:
     return _zero(outside) and all(_zero(inside) for inside in groups.values())
 
 
+def _integral_terms_zero(expr: sp.Expr) -> bool:
+    """A sufficient condition: definite integrals over the same ranges, gathered into one
+    integral by linearity, have a zero integrand, and what lies outside every integral is
+    zero.
+
+    The integrals' variables are already canonical (``_rename_bound``), so integrals over
+    the same ranges share them and integrals over different ranges or domains do not; only
+    factors free of the integration variables move inside, so a free symbol named like a
+    variable is never captured.  Like the sum rule, it treats the integrals as formal:
+    each is taken to exist.
+    """
+    groups: dict[tuple, sp.Expr] = {}
+    outside = sp.S.Zero
+    for term in sp.Add.make_args(sp.expand(expr)):
+        factor, rest = term.as_independent(sp.Integral, as_Add=False)
+        if rest == 1:
+            outside += term
+            continue
+        if not isinstance(rest, sp.Integral) or factor.has(sp.Integral):
+            return False
+        if not all(len(lim) == 3 for lim in rest.limits):
+            return False  # an indefinite integral: its variable is free in its value
+        bound = {lim[0] for lim in rest.limits}
+        if factor.free_symbols & bound:
+            return False
+        groups[rest.limits] = groups.get(rest.limits, sp.S.Zero) + factor * rest.function
+    return _zero(outside) and all(_zero(inside) for inside in groups.values())
+
+
 def _zero(expr: sp.Expr) -> bool:
     """True if ``expr`` reduces to exactly zero by one of the equivalences below."""
     if expr == 0:
@@ -227,6 +286,8 @@ def _zero(expr: sp.Expr) -> bool:
     if _nonfinite(expr):
         return False
     if expr.has(sp.Sum) and _sum_terms_zero(expr):
+        return True
+    if expr.has(sp.Integral) and _integral_terms_zero(expr):
         return True
     rewrites = (
         sp.expand,
@@ -412,7 +473,8 @@ _CHECKERS = {
 
 def run_check(check: Check, lhs: sp.Basic, rhs: sp.Basic, **options) -> Outcome:
     """Check ``lhs = rhs`` by the given method; raises :class:`CheckFailed` if it fails."""
-    if check in (Check.PREMISE, Check.COMPUTED):
+    if check not in _CHECKERS:  # premises, definitions and computed sides are recorded;
+        # a step by a result is checked by the derivation, which substitutes the result
         raise ValueError(f"{check.value!r} is recorded, not checked")
     lhs, rhs = (x if isinstance(x, sp.MatrixBase) else sp.sympify(x) for x in (lhs, rhs))
     violations = bound_violations(lhs) + bound_violations(rhs)

@@ -22,7 +22,7 @@ import sympy as sp
 
 from capsym.engine.checks import Check, Outcome, run_check
 from capsym.engine.derivation import Derivation, DerivationFunction, VerdictError
-from capsym.engine.results import Result
+from capsym.engine.results import PROVING_TIES, TIES, Result
 
 __all__ = ["Entry", "Session", "default_cache_path", "derivation", "entries"]
 
@@ -163,11 +163,17 @@ class Session:
         return result
 
     def proved(self, key: str) -> bool:
-        """Whether ``key`` is proved: every step a premise or a proof, the result a side of a
-        checked step (or equal to one by the identity checker), and every result it uses
-        proved in turn."""
+        """Whether ``key`` is proved: every step a premise, a definition or a proof, the result
+        a side of a checked step (or tied to one by a checked relation, or region by region),
+        and every result it uses proved in turn or a definition (a result that restates a
+        definition is not proved, but one resting on it is proved relative to it, as on a
+        premise)."""
         r = self.derive(key)
-        return r.proved and r.tie in ("step", "relation") and all(self.proved(k) for k in r.depends)
+        return (
+            r.proved
+            and r.tie in PROVING_TIES
+            and all(self.proved(k) or self.derive(k).tie == "definition" for k in r.depends)
+        )
 
     def check(self, check: Check, lhs, rhs, options: dict) -> tuple[Outcome, bool]:
         """Run (or recall) a check; returns the outcome and whether it came from the cache."""
@@ -224,7 +230,7 @@ def _require_tie(result: Result) -> None:
     reported by ``capsym check``, and a listed result that is now tied must leave the list."""
     from capsym.sections import UNTIED
 
-    tied = result.tie in ("step", "relation")
+    tied = result.tie in TIES
     if not tied and result.key not in UNTIED:
         raise VerdictError(
             f"{result.key}: the result is neither a side of a checked step nor follows from one by a "

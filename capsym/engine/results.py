@@ -11,7 +11,14 @@ import sympy as sp
 
 from capsym.engine.checks import Check
 
-__all__ = ["Result", "Step", "Symbol", "Verdict"]
+__all__ = ["PROVING_TIES", "TIES", "Result", "Step", "Symbol", "Verdict"]
+
+#: how a result may rest on its steps: a side of a checked step; following from one by a
+#: checked relation; region by region, each region's piece a side of a checked step; a
+#: definition of its derivation that a checked step uses (tied, but chosen, not proved)
+TIES = ("step", "relation", "regions", "definition")
+#: the ties under which a result whose steps are proofs (or premises) is proved
+PROVING_TIES = ("step", "relation", "regions")
 
 
 class Verdict(enum.Enum):
@@ -41,6 +48,8 @@ class Step:
     label: str | None = None
     seconds: float = 0.0
     cached: bool = False
+    uses: str | None = None  # the result a step "by result" substitutes (a dependency)
+    region: sp.Basic | None = None  # the region the step was checked in, assumed (L <= L')
 
     def _repr_latex_(self) -> str:
         return f"${sp.latex(self.lhs)} = {sp.latex(self.rhs)}$"
@@ -90,7 +99,10 @@ class Result:
     depends: tuple[str, ...] = ()
     seconds: float = 0.0
     subsection: str | None = None
-    tie: str | None = None  # how the result rests on its steps: "step", "relation", "premise"
+    tie: str | None = None  # how the result rests on its steps: one of TIES, "premise" or None
+    # for a result tied region by region: each region's condition and the values its
+    # piecewise-defined symbols take there
+    regions: tuple[tuple[sp.Basic, tuple[tuple[sp.Basic, sp.Basic], ...]], ...] = ()
     reading: str | None = None  # the printed LaTeX parsed: "agrees", "differs", "unmatched", "unparsed"
     reading_detail: str = ""
     printed_is_derived: bool = False  # the transcription is the derived expression object itself
@@ -109,9 +121,16 @@ class Result:
 
     @property
     def proved(self) -> bool:
-        """True when every step is a premise or a proof: no numeric spot check, and no step
-        whose sides SymPy computed one from the other."""
-        return all(s.check is Check.PREMISE or s.check.is_proof for s in self.steps)
+        """True when every step is a premise, a definition or a proof: no numeric spot
+        check, and no step whose sides SymPy computed one from the other.  Premises and
+        definitions are stated, not proved: the result is proved relative to them (and
+        ``Session.proved`` asks, besides, that it be tied and what it uses be proved)."""
+        return all(s.check.is_stated or s.check.is_proof for s in self.steps)
+
+    @property
+    def definitions(self) -> tuple[Step, ...]:
+        """The definitions the derivation took (``Derivation.define``)."""
+        return tuple(s for s in self.steps if s.check is Check.DEFINITION)
 
     @property
     def numeric_only(self) -> bool:
