@@ -154,10 +154,11 @@ class Derivation:
         symbols in ``at``, and checks the identity that remains.  Each instance must occur
         in a side; each value must have the assumptions of the symbol it replaces.
 
-        ``region`` (a relation such as ``L <= L'``) checks the step with the region assumed:
-        one of its symbols is written in terms of a new variable of the region's sign
-        (``L' = L + u``, ``u >= 0``).  A result tied region by region (:class:`Regions`)
-        rests on the steps taken for each region.
+        ``region`` (a relation such as ``L <= L'``) takes the step for that region: if the
+        relation does not hold for all values it is checked with the region assumed, one of
+        its symbols written in terms of a new variable of the region's sign (``L' = L + u``,
+        ``u >= 0``).  A result tied region by region (:class:`Regions`) rests on the steps
+        taken for each region.
         """
         if by in (Check.PREMISE, Check.DEFINITION, Check.COMPUTED):
             raise ValueError(f"a step cannot be taken by {by.value!r}")
@@ -176,27 +177,39 @@ class Derivation:
             self._steps.append(Step(lhs, rhs, rule, Check.COMPUTED, COMPUTED_DETAIL, label))
             return rhs
         sides = (self._unfold(lhs), self._unfold(rhs))
+        assume = None
         if region is not None:
             try:
                 difference, signs = _signs_of(region, f"the region {region}")
-                names = {str(x) for e in sides for x in _free(e)}
-                assume, back = _assume(difference, signs, f"the region {region}", avoid=names)
             except VerdictError as why:
                 raise StepError(self.key, rule, lhs, rhs, CheckFailed(str(why))) from None
-            sides = tuple(e.xreplace(assume) for e in sides)
         start = time.perf_counter()
         try:
-            outcome, cached = self._session.check(by, *sides, options)
+            try:
+                outcome, cached = self._session.check(by, *sides, options)
+            except CheckFailed:
+                if region is None:
+                    raise
+                # not for every value: then for those in the region (a relation that holds
+                # everywhere holds in it, and is checked so, without the harder substitution)
+                try:
+                    names = {str(x) for e in sides for x in _free(e)}
+                    assume, back = _assume(difference, signs, f"the region {region}", avoid=names)
+                except VerdictError as why:
+                    raise CheckFailed(str(why)) from None
+                outcome, cached = self._session.check(by, *(_substitute(e, assume) for e in sides), options)
         except CheckFailed as why:
             raise StepError(self.key, rule, lhs, rhs, why) from None
         detail = outcome.detail
-        if region is not None:
+        if assume is not None:
             (old, new), fresh = next(iter(assume.items())), next(iter(back), None)
             assumed = f"${sp.latex(old)} = {sp.latex(new)}$"
             if fresh is not None:
                 relation = ">" if fresh.is_positive else r"\ge"
                 assumed += f", ${sp.latex(fresh)} {relation} 0$"
-            detail = ", ".join([*filter(None, [detail]), f"for ${sp.latex(region)}$ ({assumed})"])
+            detail = ", ".join([*filter(None, [detail]), f"for ${sp.latex(region)}$ assumed ({assumed})"])
+        elif region is not None:
+            detail = ", ".join([*filter(None, [detail]), f"taken for ${sp.latex(region)}$ (it holds for all values)"])
         if used := sorted(map(str, (_free(lhs) | _free(rhs)) & self._definitions.keys())):
             detail = ", ".join([*filter(None, [detail]), f"with the definition of {', '.join(used)}"])
         self._steps.append(
@@ -470,20 +483,20 @@ class Derivation:
         pieces = []
         for case, sign in zip(regions.cases, signs, strict=True):
             assume, back = _assume(difference, sign, f"{where}: in {case}", avoid=names)
-            values = {k: v.xreplace(assume) for k, v in meaning.items()}
+            values = {k: _substitute(v, assume) for k, v in meaning.items()}
             undecided = [k for k, v in values.items() if v.has(sp.Min, sp.Max, sp.Piecewise, sp.Abs, sp.sign)]
             if undecided:
                 raise VerdictError(f"{where}: in {case} the region does not decide {sorted(map(str, undecided))}")
             # the sides of the steps taken for this region (or for every one), in it
             sides = {
-                _sympify(x).xreplace(meaning).xreplace(assume)
+                _substitute(_sympify(x).xreplace(meaning), assume)
                 for st in checked
                 if st.region is None or st.region == case
                 for x in (st.lhs, st.rhs)
                 if not isinstance(x, sp.MatrixBase)
             }
             for entry in _entries(rhs):
-                piece = entry.xreplace(meaning).xreplace(assume)
+                piece = _substitute(entry.xreplace(meaning), assume)
                 if piece not in sides:
                     raise VerdictError(
                         f"{where}: in {case} the result's piece {entry.xreplace(values)} is not a side of a "
@@ -520,6 +533,15 @@ class Derivation:
             gap = _sub(rhs, subs) - mapped - (differs_by if differs_by is not None else 0)
             if not is_zero(gap):
                 raise VerdictError(f"{where}: the stated relation to print fails by {sp.simplify(gap)}")
+
+
+def _substitute(expr, mapping: dict):
+    """``expr`` with ``mapping`` put in; where a symbol replaced is a variable of a derivative
+    (which xreplace cannot rename to an expression), by ``subs``, which keeps the meaning."""
+    try:
+        return expr.xreplace(mapping)
+    except (ValueError, TypeError):
+        return expr.subs(mapping)
 
 
 def _free(expr) -> set:
@@ -594,8 +616,8 @@ def _assume(difference: sp.Expr, signs: frozenset, where: str, avoid: Iterable[s
         u, back = sign * fresh, {fresh: difference / sign}
     else:
         raise VerdictError(f"{where}: a region that allows every sign assumes nothing")
-    for symbol in sorted(difference.free_symbols, key=sp.default_sort_key, reverse=True):
-        # reversed: of L and L' the primed one is solved for, L' = L + u, and stays positive
+    found = []
+    for symbol in sorted(difference.free_symbols, key=sp.default_sort_key):
         if not isinstance(symbol, sp.Symbol):
             continue
         try:
@@ -605,7 +627,14 @@ def _assume(difference: sp.Expr, signs: frozenset, where: str, avoid: Iterable[s
             continue
         solutions = sp.solve(sp.Eq(difference, u), symbol)
         if len(solutions) == 1:
-            return {symbol: solutions[0]}, back
+            found.append((symbol, solutions[0]))
+    # a symbol whose value keeps its assumptions (L' = L + u for L' >= L, L = L' + u for
+    # L >= L'); any other is sound too (an assumption lost makes a check harder, not easier)
+    for symbol, value in found:
+        if all(getattr(value, f"is_{f}") is True for f in _FACTS if symbol.assumptions0.get(f)):
+            return {symbol: value}, back
+    if found:
+        return dict(found[:1]), back
     raise VerdictError(f"{where}: cannot assume the region (no symbol of {difference} to solve for)")
 
 

@@ -31,12 +31,6 @@ OWN = frozenset({"meniscus"})
 #: check, and a listed result that becomes tied must leave the list
 UNTIED = frozenset(
     {
-        # in L_<, L_> as free symbols it equals its derivation only region by region (L < L' and
-        # L > L', each a checked step); no one relation in these symbols states it
-        "greens.annulus_green",
-        # the three logarithms are the series of greens.log_series, which the identity checker
-        # cannot substitute; the general term's split is checked for each region
-        "greens.image_split",
         # Green's second identity for unknown h and G is a premise; the signs are checked on
         # harmonic data, and the checker gives each integral its own bound variable, so two
         # integrals over the same circle cannot be compared

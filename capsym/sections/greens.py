@@ -13,7 +13,7 @@ from functools import partial
 import sympy as sp
 
 from capsym.codegen import Numeric
-from capsym.engine import Check, Derivation, Symbol, Verdict, derivation
+from capsym.engine import Check, Derivation, Regions, Symbol, Verdict, derivation
 from capsym.sections import PAPER
 from capsym.sections._common import described, laplacian_polar
 from capsym.sections.micropost import L, Rm, Rring
@@ -97,6 +97,10 @@ def _zero_printed_order() -> sp.Expr:
 
 
 _REGIONS = {"L < L'": {Lless: L, Lgreater: Lp}, "L > L'": {Lless: Lp, Lgreater: L}}
+#: L_< and L_> are the smaller and the larger of L and L': the two regions, each with the
+#: diagonal L = L' (where both give the same), cover the annulus
+_MINMAX = {Lless: sp.Min(L, Lp), Lgreater: sp.Max(L, Lp)}
+_CLOSED_REGIONS = {"L < L'": L <= Lp, "L > L'": L >= Lp}
 
 
 # The printed equations, verbatim from the paper's source.
@@ -159,8 +163,14 @@ def annulus_green(d: Derivation):
             term.subs(subs),
             _mode(less, greater) * sp.cos(n * (theta - thetap)),
             rule=f"for {region}, the n-th term rearranged as in the paper, with L' in the bracket's factors",
+            region=_CLOSED_REGIONS[region],
         )
-        d.step(zero.subs(subs), _zero_mode(less, greater), rule=f"and the n = 0 term, for {region}")
+        d.step(
+            zero.subs(subs),
+            _zero_mode(less, greater),
+            rule=f"and the n = 0 term, for {region}",
+            region=_CLOSED_REGIONS[region],
+        )
     green = zero + _series(term)
     swap = {L: Lp, Lp: L, theta: thetap, thetap: theta}
     d.step(green.subs(swap, simultaneous=True), green, rule="symmetric: G(x, x') = G(x', x)")
@@ -206,6 +216,9 @@ def annulus_green(d: Derivation):
         printed_tex=_PRINTED_G,
         verdict=Verdict.TYPO,
         differs_by=modes - printed,
+        # in L_< and L_> it is the derivation's G region by region: its n = 0 and n-th terms
+        # are, with L_< = min(L, L') and L_> = max(L, L'), the sides of the region's steps
+        regions=Regions(_MINMAX, tuple(_CLOSED_REGIONS.values())),
         reason="Three primes are lost: the second logarithm of the n = 0 term is ln(L'/R_ring), not ln(L/R_ring), "
         "and the bracket's factors are L'^n and L'^-n, not L^n and L^-n. As printed the n = 0 term and the "
         "bracket do not depend on the source point, and G neither vanishes on the post and the ring nor is "
@@ -292,8 +305,12 @@ REGULARISE = {sp.log(_free_argument()): -2 * sp.log(Lgreater)}
 def image_split(d: Derivation):
     zero, term = d.use("greens.annulus_green").rhs
     symmetric = zero.subs({L: Lless, Lp: Lgreater})
-    for region, subs in _REGIONS.items():
-        d.step(zero.subs(subs), symmetric.subs(subs), rule=f"the n = 0 term in L_< and L_> ({region})")
+    # for L < L' the n = 0 term is this expression as it stands; for L > L' it is rearranged
+    d.step(
+        zero.subs(_REGIONS["L > L'"]),
+        symmetric.subs(_REGIONS["L > L'"]),
+        rule="the n = 0 term in L_< and L_> (for L < L' it is written so already; here L > L')",
+    )
     coefficient = sp.expand(term.subs(theta, thetap + delta) / sp.cos(n * delta))
     free, post, ring = (Lless / Lgreater) ** n, _IMAGES[1] ** n, _IMAGES[0] ** n
     remainder = remainder_coefficient()
@@ -310,23 +327,26 @@ def image_split(d: Derivation):
             _free_argument().subs(subs),
             rule=f"|x - x'|^2 / L_>^2 by the law of cosines, free of cancellation near x = x' ({region})",
         )
-    lemma = d.use("greens.log_series").rhs
-    summed = [
-        d.step(
-            lemma.subs({t: ratio, x: delta}),
-            value,
-            rule=f"greens.log_series with t = {ratio} < 1 sums {what}",
-        )
-        for ratio, value, what in (
-            (Lless / Lgreater, -sp.log(_free_argument()) / 2, "the free-space part: -ln(|x - x'|/L_>)"),
-            (_IMAGES[0], _log_part(_IMAGES[0]), "the ring image"),
-            (_IMAGES[1], _log_part(_IMAGES[1]), "the post image"),
-        )
-    ]
-    closed = d.step(
-        symmetric + (summed[0] - summed[1] - summed[2]) / (2 * sp.pi),
-        closed_part(),
-        rule="gather the closed-form parts; the free-space part carries the singularity -ln|x - x'| / (2 pi)",
+    lemma = d.use("greens.log_series")
+    ratios = {"free": Lless / Lgreater, "ring": _IMAGES[0], "post": _IMAGES[1]}
+    # the Fourier series split term by term, and its three parts summed by the lemma
+    at = {name: {t: ratio, x: delta} for name, ratio in ratios.items()}
+    series = {name: lemma.lhs.subs(subs) for name, subs in at.items()}
+    rest = _series(remainder * sp.cos(n * delta))
+    parts = d.step(
+        symmetric + _series(((free - post - ring) / (2 * sp.pi * n) + remainder) * sp.cos(n * delta)),
+        symmetric + (series["free"] - series["post"] - series["ring"]) / (2 * sp.pi) + rest,
+        rule="G in L_< and L_>: the n = 0 term and the split coefficients' series, summed term by term",
+    )
+    split = d.step(
+        parts,
+        closed_part() + rest,
+        rule="greens.log_series sums the free-space series and those of the ring and post images (the "
+        "images' ratios are below 1; the free-space one is too, or is 1 at L = L' with x != x'); what is left "
+        "is the remainder's series",
+        by=Check.BY_RESULT,
+        using="greens.log_series",
+        at=tuple(at.values()),
     )
     for image, name in zip(_IMAGES, ("ring", "post"), strict=True):
         polar = (image**n * sp.cos(n * delta)).subs({Lless: L, Lgreater: Lp, delta: theta - thetap})
@@ -336,7 +356,6 @@ def image_split(d: Derivation):
             rule=f"each term of the {name} image's series is harmonic, so the summed logarithm is harmonic in "
             "the annulus (its pole lies outside)",
         )
-    split = closed + _series(remainder * sp.cos(n * delta))
     return d.result(
         G,
         split,
