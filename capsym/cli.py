@@ -157,9 +157,13 @@ def _status(session, result) -> str:
         for k, w in (("computed by SymPy", "computed"), ("numeric spot check", "numeric"))
         if k in kinds
     ]
-    if result.tie not in ("step", "relation"):
+    from capsym.engine.results import TIES
+
+    if result.tie == "definition":
+        parts.append("a definition (chosen, not derived)")
+    elif result.tie not in TIES:
         parts.append("not a side of a checked step")
-    if any(not session.proved(k) for k in result.depends):
+    if any(not session.proved(k) and session.derive(k).tie != "definition" for k in result.depends):
         parts.append("uses an unproved result")
     return "no: " + ", ".join(parts)
 
@@ -191,10 +195,13 @@ def _check(args) -> int:
         kinds = Counter()
         for r, _ in rows:
             kinds.update(r.kinds)
-        untied = sum(r.tie not in ("step", "relation") for r, _ in rows)
+        from capsym.engine.results import TIES
+
+        untied = sum(r.tie not in TIES for r, _ in rows)
+        defined = sum(r.tie == "definition" for r, _ in rows)
         print(
             f"\n{len(rows)} results derived, {len(failures)} failed, "
-            f"{sum(session.proved(r.key) for r, _ in rows)} proved, "
+            f"{sum(session.proved(r.key) for r, _ in rows)} proved, {defined} definitions, "
             f"{untied} not a side of a checked step, in {time.perf_counter() - start:.1f} s"
         )
         print("steps: " + ", ".join(f"{n} {k}" for k, n in kinds.most_common()))
@@ -242,7 +249,20 @@ def _summary(session, result, seconds: float) -> dict:
         if result.reading is None
         else {"status": result.reading, "detail": result.reading_detail},
         "printed_is_derived": result.printed_is_derived,
-        "premises": [s.rule for s in result.steps if s.check.value == "premise"],
+        # premises, then the definitions it takes and those of the results it uses: what it
+        # is proved relative to
+        "premises": [s.rule for s in result.steps if s.check.value == "premise"]
+        + [f"definition: {s.lhs} = {s.rhs} ({s.rule})" for s in result.definitions]
+        + [
+            f"definition ({k}): {session.derive(k).lhs} = {session.derive(k).rhs}"
+            for k in result.depends
+            if session.derive(k).tie == "definition"
+        ],
+        "definitions": [{"symbol": str(s.lhs), "value": str(s.rhs), "rule": s.rule} for s in result.definitions],
+        "by_result": [s.uses for s in result.steps if s.uses is not None],
+        "regions": [
+            {"region": str(case), "values": {str(k): str(v) for k, v in values}} for case, values in result.regions
+        ],
         "uses": list(result.depends),
         "checks": sorted({s.check.value for s in result.steps}),
         # each exact integral's independent confirmation: the sample points and the difference

@@ -12,6 +12,7 @@ from pathlib import Path
 from sympy.printing.latex import LatexPrinter
 
 from capsym.engine import Check, Result, Session, Verdict, entries
+from capsym.engine.results import TIES
 from capsym.sections import PAPER
 
 __all__ = [
@@ -20,6 +21,7 @@ __all__ = [
     "README",
     "math",
     "prose",
+    "regions",
     "relation",
     "render",
     "stale",
@@ -49,14 +51,18 @@ _PREAMBLE = r"""\documentclass[11pt]{article}
 \begin{document}
 \maketitle
 Every step below was checked by SymPy when this file was generated: as a symbolic
-identity, an exact integral, a series to the stated order, or (marked as such, never a
-proof) a numeric spot check at high precision.  Premises are stated, not checked.
+identity, an identity once a result it uses is substituted (by result), an exact integral,
+a series to the stated order, or (marked as such, never a proof) a numeric spot check at
+high precision.  Premises are stated and definitions chosen, not checked; a result resting
+on them is proved relative to them.
 Each result is compared with the paper's printed form; the errata list the differences.
 """
 
 CHECK_WORDS = {
     Check.PREMISE: "premise",
+    Check.DEFINITION: "definition (chosen, not a proof)",
     Check.IDENTITY: "identity",
+    Check.BY_RESULT: "by result",
     Check.INTEGRAL: "exact integral",
     Check.SERIES: "series",
     Check.NUMERIC: "numeric spot check (not a proof)",
@@ -166,11 +172,13 @@ def standing(result: Result, proved: bool) -> str:
     if proved:
         return f"Steps: {kinds}. Proved.\n"
     why = []
+    if result.tie == "definition":
+        why.append("the result is a definition, chosen; the steps check what it is chosen for")
     if Check.COMPUTED.value in result.kinds:
         why.append("some steps were computed by SymPy, not checked")
     if Check.NUMERIC.value in result.kinds:
         why.append("some rest on numeric evidence")
-    if result.tie not in ("step", "relation"):
+    if result.tie not in TIES:
         why.append("the result is not a side of a checked step")
     if not why:
         why.append("it uses a result that is not proved")
@@ -185,6 +193,8 @@ def steps(result: Result) -> list[tuple]:
         how = CHECK_WORDS[step.check] + (f", {detail}" if detail else "")
         if step.check is Check.COMPUTED:  # one expression: "x = x" would be vacuous
             out.append((step, how, math(step.rhs)))
+        elif step.check is Check.DEFINITION:
+            out.append((step, how, f"{math(step.lhs)} \\stackrel{{\\text{{def}}}}{{=}} {math(step.rhs)}"))
         else:
             out.append((step, how, f"{math(step.lhs)} = {math(step.rhs)}"))
     return out
@@ -198,6 +208,8 @@ def _result(result: Result, proved: bool) -> str:
         lines.append(f"\\[ {shown} \\]")
     lines.append("\\end{enumerate}")
     lines.append(f"Result: \\[ {relation(result)} \\]")
+    if result.regions:
+        lines.append(regions(result))
     lines.append(standing(result, proved))
     if result.conditions:
         lines.append("Valid for: " + "; ".join(prose(c) for c in result.conditions) + ".\n")
@@ -208,6 +220,19 @@ def _result(result: Result, proved: bool) -> str:
         reason = f" {prose(result.reason)}" if result.reason else ""
         lines.append(f"Verdict: \\textbf{{{result.verdict.value}}}.{reason}\n")
     return "\n".join(lines)
+
+
+def regions(result: Result) -> str:
+    """For a result tied region by region: what its piecewise symbols are in each region."""
+    parts = [
+        f"for ${math(case)}$: " + ", ".join(f"${math(k)} = {math(v)}$" for k, v in values)
+        for case, values in result.regions
+    ]
+    return (
+        "Tied region by region, each piece a side of a step taken for its region: "
+        + "; ".join(parts)
+        + ".\n"
+    )
 
 
 def _printed(result) -> str:

@@ -30,6 +30,7 @@ tiny = sp.Rational(1, 10**12)
 i_, pi, J, Y, Iv, K = sp.I, sp.pi, sp.besselj, sp.bessely, sp.besseli, sp.besselk
 
 ID, INT, SER, NUM = Check.IDENTITY, Check.INTEGRAL, Check.SERIES, Check.NUMERIC
+f, g = sp.Function("f"), sp.Function("g")  # unknown integrands: compared, never evaluated
 
 # (name, lhs, rhs, check, options)
 FALSE = [
@@ -153,6 +154,39 @@ FALSE = [
     ("conj(z) = z numerically", sp.conjugate(z), z, NUM, {}),
     ("|y| = y numerically", sp.Abs(y), y, NUM, {}),
     ("an undefined function", sp.Function("f")(p), p, NUM, {}),
+    # integrals compared up to the names of their variables, never across ranges or scopes
+    (
+        "Int_0^1 f + Int_0^2 g = Int_0^1 (f + g)",
+        sp.Integral(f(x), (x, 0, 1)) + sp.Integral(g(x), (x, 0, 2)),
+        sp.Integral(f(y) + g(y), (y, 0, 1)),
+        ID,
+        {},
+    ),
+    ("Int_0^1 f = Int_0^2 f", sp.Integral(f(x), (x, 0, 1)), sp.Integral(f(y), (y, 0, 2)), ID, {}),
+    ("Int_0^1 f = Int_1^0 f", sp.Integral(f(x), (x, 0, 1)), sp.Integral(f(y), (y, 1, 0)), ID, {}),
+    ("indefinite Int x dx = Int y dy", sp.Integral(x, x), sp.Integral(y, y), ID, {}),
+    ("y Int f(y) dy = Int y f(y) dy", y * sp.Integral(f(y), (y, 0, 1)), sp.Integral(y * f(y), (y, 0, 1)), ID, {}),
+    (
+        "Int_0^x f(y) dy: x swapped with y",
+        sp.Integral(sp.Integral(f(x) * g(y), (y, 0, x)), (x, 0, 1)),
+        sp.Integral(sp.Integral(f(y) * g(x), (y, 0, x)), (x, 0, 1)),
+        ID,
+        {},
+    ),
+    (
+        "an inner variable that shadows an outer one",
+        sp.Integral(x * sp.Integral(f(x), (x, 0, x)), (x, 0, 1)),
+        sp.Integral(y * sp.Integral(f(y), (x, 0, y)), (y, 0, 1)),
+        ID,
+        {},
+    ),
+    (
+        "two circles' integrals with a sign lost",
+        rho * sp.Integral(f(phi), (phi, 0, 2 * pi)) - p * sp.Integral(g(t), (t, 0, 2 * pi)),
+        sp.Integral(rho * f(t) + p * g(t), (t, 0, 2 * pi)),
+        ID,
+        {},
+    ),
 ]
 
 TRUE = [
@@ -217,6 +251,29 @@ TRUE = [
         {"dps": 20},
     ),
     ("a vector", sp.Matrix([sp.sin(x) ** 2 + sp.cos(x) ** 2, 0]), sp.Matrix([1, 0]), ID, {}),
+    ("renamed integration variable", sp.Integral(f(x), (x, 0, 1)), sp.Integral(f(y), (y, 0, 1)), ID, {}),
+    (
+        "Int (f + g) = Int f + Int g, renamed",
+        sp.Integral(f(x) + g(x), (x, 0, 1)),
+        sp.Integral(f(y), (y, 0, 1)) + sp.Integral(g(t), (t, 0, 1)),
+        ID,
+        {},
+    ),
+    ("a free factor moved inside", x * sp.Integral(f(y), (y, 0, 1)), sp.Integral(x * f(t), (t, 0, 1)), ID, {}),
+    (
+        "an inner variable that shadows an outer one, renamed",
+        sp.Integral(x * sp.Integral(f(x), (x, 0, x)), (x, 0, 1)),
+        sp.Integral(y * sp.Integral(f(t), (t, 0, y)), (y, 0, 1)),
+        ID,
+        {},
+    ),
+    (
+        "two circles' integrals as one",
+        rho * sp.Integral(f(phi), (phi, 0, 2 * pi)) - p * sp.Integral(g(t), (t, 0, 2 * pi)),
+        sp.Integral(rho * f(t) - p * g(t), (t, 0, 2 * pi)),
+        ID,
+        {},
+    ),
 ]
 
 

@@ -3,11 +3,12 @@ pieces against their mpmath twins."""
 
 import mpmath
 import numpy as np
+import pytest
 import sympy as sp
 
 from capsym._generated import greens as gen
 from capsym._generated import greens_mp as gen_mp
-from capsym.engine import Verdict, is_zero
+from capsym.engine import Check, Verdict, is_zero
 from capsym.sections import greens as g
 
 
@@ -72,3 +73,59 @@ def test_generated_numpy_and_mpmath_agree():
                 for i in range(20)
             ]
         np.testing.assert_allclose(fast, slow, rtol=1e-13, atol=1e-15)
+
+
+def test_the_green_function_is_tied_region_by_region(session):
+    """In L_< and L_> the result is, region by region, the side of that region's steps."""
+    r = session.derive("greens.annulus_green")
+    assert r.tie == "regions" and session.proved("greens.annulus_green")
+    assert [(case, dict(values)) for case, values in r.regions] == [
+        (g.L <= g.Lp, {g.Lless: g.L, g.Lgreater: g.Lp}),
+        (g.L >= g.Lp, {g.Lless: g.Lp, g.Lgreater: g.L}),
+    ]
+
+
+def test_the_green_function_with_min_and_max_swapped_is_not_tied(monkeypatch):
+    """L_< read as the larger radius: the pieces are not the sides of the regions' steps."""
+    from capsym.engine import Session, VerdictError
+
+    monkeypatch.setattr(g, "_MINMAX", {g.Lless: sp.Max(g.L, g.Lp), g.Lgreater: sp.Min(g.L, g.Lp)})
+    with pytest.raises(VerdictError, match="not a side of a checked step taken for that region"):
+        Session().derive("greens.annulus_green")
+
+
+def test_the_image_split_rests_on_the_log_series(session):
+    r = session.derive("greens.image_split")
+    by = [s for s in r.steps if s.check is Check.BY_RESULT]
+    assert len(by) == 1 and by[0].uses == "greens.log_series" and "greens.log_series" in r.depends
+    assert r.tie == "step" and r.rhs is by[0].rhs and session.proved("greens.image_split")
+
+
+def test_the_image_split_with_an_image_of_the_wrong_sign_fails(session):
+    """The post's image added instead of subtracted: the step by the lemma does not check."""
+    from capsym.engine import Derivation, StepError
+
+    by = next(s for s in session.derive("greens.image_split").steps if s.check is Check.BY_RESULT)
+    wrong = by.rhs + 2 * g._log_part(g._IMAGES[1]) / (2 * sp.pi)
+    d = Derivation("test.split", title="t", section="s", label=None, session=session)
+    at = [{g.t: ratio, g.x: g.delta} for ratio in (g.Lless / g.Lgreater, *g._IMAGES)]
+    with pytest.raises(StepError, match="not identical"):
+        d.step(by.lhs, wrong, rule="r", by=Check.BY_RESULT, using="greens.log_series", at=at)
+    d.step(by.lhs, by.rhs, rule="r", by=Check.BY_RESULT, using="greens.log_series", at=at)
+    with pytest.raises(StepError, match="occurs in neither side"):  # the free-space series left out
+        d.step(by.lhs, by.rhs, rule="r", by=Check.BY_RESULT, using="greens.log_series",
+               at=[{g.t: g.Lless / (2 * g.Lgreater), g.x: g.delta}])
+
+
+def test_the_representation_is_the_identity_with_the_boundary_put_in(session):
+    """Its two boundary integrals and the premise's one over both circles compare only with
+    the integrals' variables renamed alike; with the printed signs the step fails."""
+    from capsym.engine import Derivation, StepError
+
+    r = session.derive("greens.representation")
+    assert r.tie == "step" and session.proved("greens.representation")
+    step = next(s for s in r.steps if s.rhs is r.rhs)
+    assert step.check is Check.IDENTITY and step.lhs.has(sp.Symbol("phi", real=True))
+    d = Derivation("test.bi", title="t", section="s", label=None, session=session)
+    with pytest.raises(StepError):
+        d.step(step.lhs, r.printed, rule="the printed signs")

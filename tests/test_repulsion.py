@@ -336,3 +336,27 @@ def test_derived_forms_and_verdicts(session):
     root = session.derive("repulsion.repulsive_range").rhs
     assert root.subs({A2: A1, phi: 0}) == 0
     assert float(root.subs({A1: 1.0, A2: 0.25, phi: 0})) == pytest.approx(math.log(4))
+
+
+def test_the_energy_scale_is_a_definition_that_the_steps_check(session):
+    """gamma A^2 is chosen: a definition, tied (checked steps rest on it) but not proved;
+    the printed gamma A, put in its place, fails the step it rests on."""
+    import sympy as sp
+
+    from capsym.engine import Check, Derivation, StepError
+    from capsym.sections.repulsion import GAMMA, _A
+
+    r = session.derive("repulsion.normalisation")
+    assert r.tie == "definition" and not session.proved(r.key)
+    assert [(s.lhs, s.rhs) for s in r.definitions] == [(r.lhs, r.rhs)]
+    resting = [s for s in r.steps if r.lhs in s.lhs.free_symbols and s.check is Check.IDENTITY]
+    assert len(resting) == 2 and all("definition" in s.detail for s in resting)
+    for scale in (GAMMA * _A, GAMMA * _A**3):
+        d = Derivation("test.scale", title="t", section="s", label=None, session=session)
+        d.define(r.lhs, scale, rule="another scale")
+        with pytest.raises(StepError):
+            d.step(resting[0].lhs, resting[0].rhs, rule="scale free?")
+    d = Derivation("test.scale", title="t", section="s", label=None, session=session)
+    d.define(r.lhs, r.rhs, rule="the scale")
+    d.step(resting[0].lhs, resting[0].rhs, rule="scale free")
+    assert sp.Symbol("E_{scale}", positive=True) == r.lhs

@@ -29,17 +29,7 @@ OWN = frozenset({"meniscus"})
 #: results not yet a side of a checked step (nor following from one by a checked relation):
 #: ``capsym check`` reports them as not proved; any other result that is not tied fails the
 #: check, and a listed result that becomes tied must leave the list
-UNTIED = frozenset(
-    {
-        # Green's second identity for unknown h and G is a premise; the signs are checked on
-        # harmonic data, and the checker gives each integral its own bound variable, so two
-        # integrals over the same circle cannot be compared
-        "greens.representation",
-        # a convention: the energy scale gamma A^2 is chosen, not derived (the steps show why
-        # it is the natural one: E is homogeneous of degree two in the amplitudes)
-        "repulsion.normalisation",
-    }
-)
+UNTIED: frozenset[str] = frozenset()
 
 #: modules of capsym.sections holding derivations, in the paper's order
 MODULES = (

@@ -400,25 +400,39 @@ def remainder_coefficient_result(d: Derivation):
 def representation(d: Derivation):
     h = h_fn(L, theta)
     on = {"post": (Rm, -1), "ring": (Rring, 1)}
-    d.premise(
+    area = sp.Integral(
+        G_fn(L, Lp, theta, thetap) * rho_fn(Lp, thetap) * Lp, (Lp, Rm, Rring), (thetap, 0, 2 * sp.pi)
+    )
+    boundary = sp.Symbol(r"\oint h \partial_n G \, ds")
+    green = d.premise(
         h,
-        sp.Integral(
-            G_fn(L, Lp, theta, thetap) * rho_fn(Lp, thetap) * Lp, (Lp, Rm, Rring), (thetap, 0, 2 * sp.pi)
-        )
-        - sp.Symbol(r"\oint h \partial_n G \, ds"),
+        area - boundary,
         rule="Green's second identity with -laplacian G = delta, G = 0 on the boundary and rho = -laplacian h; "
         "n is the normal pointing out of the annulus",
+    )
+    # the boundary is the two circles, both traced by theta'; a bound variable named phi, not
+    # theta', so that the comparison below needs the integrals' variables renamed alike
+    phi = sp.Symbol("phi", real=True)
+    dG_at = {
+        name: sp.Derivative(G_fn(L, Lp, theta, phi), Lp).subs(Lp, radius) for name, (radius, _) in on.items()
+    }
+    circles = d.premise(
+        boundary,
+        sp.Integral(
+            sum(sign * radius * h_fn(radius, phi) * dG_at[name] for name, (radius, sign) in on.items()),
+            (phi, 0, 2 * sp.pi),
+        ),
+        rule="the boundary of the annulus is the ring, where n points along +L' and ds = R_ring dtheta', and the "
+        "post, where n points along -L' and ds = R_m dtheta'",
     )
     kernel = {}
     for name, (radius, sign) in on.items():
         dG = sp.Derivative(G_fn(L, Lp, theta, thetap), Lp).subs(Lp, radius)
         kernel[name] = -sign * radius * sp.Integral(h_fn(radius, thetap) * dG, (thetap, 0, 2 * sp.pi))
-    derived = (
-        sp.Integral(
-            G_fn(L, Lp, theta, thetap) * rho_fn(Lp, thetap) * Lp, (Lp, Rm, Rring), (thetap, 0, 2 * sp.pi)
-        )
-        + kernel["post"]
-        + kernel["ring"]
+    derived = d.step(
+        green.subs(boundary, circles),
+        area + kernel["post"] + kernel["ring"],
+        rule="the boundary integral put in and split circle by circle: +R_m on the post, -R_ring on the ring",
     )
     # Check the signs on harmonic data: only the n = 0 mode survives the theta' integral.
     zero = d.use("greens.annulus_green").rhs[0]

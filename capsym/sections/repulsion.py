@@ -686,12 +686,28 @@ def normalisation(d: Derivation):
         lam**2 * mismatched,
         rule="and so for mismatched wavelengths",
     )
-    scale = GAMMA * _A**2
+    # the scale is a choice, recorded as a definition: what is checked is that it is the one
+    # that makes E / E_scale free of the amplitudes' common size (which gamma A, as printed,
+    # would not: that step would fail)
+    E_scale = sp.Symbol("E_{scale}", positive=True)
+    scale = d.define(
+        E_scale,
+        GAMMA * _A**2,
+        rule="the energy scale: gamma A^2, with A the size of the contact lines' amplitudes",
+    )
+    size = {A1: lam * A1, A2: lam * A2, _A: lam * _A}
+    for name, e in (("matched", energy), ("mismatched", mismatched)):
+        d.step(
+            sp.Subs(e / scale, tuple(size), tuple(size.values())),
+            e / scale,
+            rule=f"so E / E_scale ({name} wavelengths) is unchanged when the amplitudes, and A with them, are "
+            "scaled together: it depends on their ratios, the wavenumbers and d alone",
+        )
     A_2 = sp.Symbol("A_2")
+    value = GAMMA * _A**2
     return d.result(
-        sp.Symbol("E_{scale}"),
-        scale,
-        symbols=(*described(among=scale), Symbol(_A, "amplitude of the contact lines", "m")),
+        E_scale,
+        value,        symbols=(*described(among=value), Symbol(_A, "amplitude of the contact lines", "m")),
         conditions=(WALLS, "small slopes, k A << 1: exactly quadratic"),
         printed=GAMMA * A_2,
         printed_tex=r"\text{we normalize the capillary energy by $\gamma A_2$}",
