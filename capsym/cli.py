@@ -258,10 +258,13 @@ def _summary(session, result, seconds: float) -> dict:
             for k in result.depends
             if session.derive(k).tie == "definition"
         ],
-        "definitions": [{"symbol": str(s.lhs), "value": str(s.rhs), "rule": s.rule} for s in result.definitions],
+        "definitions": [
+            {"symbol": str(s.lhs), "value": str(s.rhs), "rule": s.rule} for s in result.definitions
+        ],
         "by_result": [s.uses for s in result.steps if s.uses is not None],
         "regions": [
-            {"region": str(case), "values": {str(k): str(v) for k, v in values}} for case, values in result.regions
+            {"region": str(case), "values": {str(k): str(v) for k, v in values}}
+            for case, values in result.regions
         ],
         "uses": list(result.depends),
         "checks": sorted({s.check.value for s in result.steps}),

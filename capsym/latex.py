@@ -229,9 +229,7 @@ def regions(result: Result) -> str:
         for case, values in result.regions
     ]
     return (
-        "Tied region by region, each piece a side of a step taken for its region: "
-        + "; ".join(parts)
-        + ".\n"
+        "Tied region by region, each piece a side of a step taken for its region: " + "; ".join(parts) + ".\n"
     )
 
 

@@ -165,7 +165,13 @@ FALSE = [
     ("Int_0^1 f = Int_0^2 f", sp.Integral(f(x), (x, 0, 1)), sp.Integral(f(y), (y, 0, 2)), ID, {}),
     ("Int_0^1 f = Int_1^0 f", sp.Integral(f(x), (x, 0, 1)), sp.Integral(f(y), (y, 1, 0)), ID, {}),
     ("indefinite Int x dx = Int y dy", sp.Integral(x, x), sp.Integral(y, y), ID, {}),
-    ("y Int f(y) dy = Int y f(y) dy", y * sp.Integral(f(y), (y, 0, 1)), sp.Integral(y * f(y), (y, 0, 1)), ID, {}),
+    (
+        "y Int f(y) dy = Int y f(y) dy",
+        y * sp.Integral(f(y), (y, 0, 1)),
+        sp.Integral(y * f(y), (y, 0, 1)),
+        ID,
+        {},
+    ),
     (
         "Int_0^x f(y) dy: x swapped with y",
         sp.Integral(sp.Integral(f(x) * g(y), (y, 0, x)), (x, 0, 1)),
@@ -259,7 +265,13 @@ TRUE = [
         ID,
         {},
     ),
-    ("a free factor moved inside", x * sp.Integral(f(y), (y, 0, 1)), sp.Integral(x * f(t), (t, 0, 1)), ID, {}),
+    (
+        "a free factor moved inside",
+        x * sp.Integral(f(y), (y, 0, 1)),
+        sp.Integral(x * f(t), (t, 0, 1)),
+        ID,
+        {},
+    ),
     (
         "an inner variable that shadows an outer one, renamed",
         sp.Integral(x * sp.Integral(f(x), (x, 0, x)), (x, 0, 1)),

@@ -81,8 +81,13 @@ def test_a_piece_that_differs_from_its_step_is_refused():
     d.step(L / Lp + L * Lp, (L + L * Lp**2) / Lp, rule="for L <= L'", region=L <= Lp)
     d.step(Lp / L + L * Lp, (Lp + L**2 * Lp) / L, rule="for L >= L'", region=L >= Lp)
     with pytest.raises(VerdictError, match="in L <= L'"):
-        d.result(sp.Symbol("K"), Lgreater / Lless + Lless * Lgreater, symbols=SYMBOLS, verdict=NP,
-                 regions=Regions(MEANING, COVER))
+        d.result(
+            sp.Symbol("K"),
+            Lgreater / Lless + Lless * Lgreater,
+            symbols=SYMBOLS,
+            verdict=NP,
+            regions=Regions(MEANING, COVER),
+        )
 
 
 def test_a_step_for_a_region_is_checked_with_the_region_assumed():
@@ -125,7 +130,10 @@ def test_equal_regions_cover_with_an_equality():
     d.step(Lp / L + L * Lp, (Lp + L**2 * Lp) / L, rule="for L > L'", region=L > Lp)
     d.step(1 + L**2, (L**2 * L + L) / L, rule="on L = L'", region=sp.Eq(L, Lp))
     r = d.result(
-        sp.Symbol("K"), _KERNEL, symbols=SYMBOLS, verdict=NP,
+        sp.Symbol("K"),
+        _KERNEL,
+        symbols=SYMBOLS,
+        verdict=NP,
         regions=Regions(MEANING, (L < Lp, sp.Eq(L, Lp), L > Lp)),
     )
     assert r.tie == "regions"
@@ -137,8 +145,12 @@ def test_equal_regions_cover_with_an_equality():
 def _lemma(d):
     closed = -sp.log(1 - 2 * t * sp.cos(x) + t**2) / 2
     d.step(-sp.log((1 - t) ** 2 + 4 * t * sp.sin(x / 2) ** 2) / 2, closed, rule="|1 - t e^{ix}|^2")
-    return d.result(sp.Sum(t**n * sp.cos(n * x) / n, (n, 1, sp.oo)), closed,
-                    symbols=(Symbol(t, "t"), Symbol(x, "x")), verdict=NP)
+    return d.result(
+        sp.Sum(t**n * sp.cos(n * x) / n, (n, 1, sp.oo)),
+        closed,
+        symbols=(Symbol(t, "t"), Symbol(x, "x")),
+        verdict=NP,
+    )
 
 
 def _series(ratio, angle=x):
@@ -211,14 +223,26 @@ def test_a_captured_variable_is_refused(lemma):
     s = sp.Symbol("s", positive=True)
     inner = sp.Sum(_series(s / 2), (s, 1, 3))
     with pytest.raises(StepError, match="captured"):
-        _d().step(inner, sp.Sum(_closed(s / 2), (s, 1, 3)), rule="r", by=Check.BY_RESULT,
-                  using=lemma, at=({t: s / 2},))
+        _d().step(
+            inner,
+            sp.Sum(_closed(s / 2), (s, 1, 3)),
+            rule="r",
+            by=Check.BY_RESULT,
+            using=lemma,
+            at=({t: s / 2},),
+        )
 
 
 def test_proved_needs_the_used_result_proved(monkeypatch, lemma):
     def using(d):
-        value = d.step(_series(t / 2), _closed(t / 2), rule="by the lemma", by=Check.BY_RESULT,
-                       using="test.lemma", at=({t: t / 2},))
+        value = d.step(
+            _series(t / 2),
+            _closed(t / 2),
+            rule="by the lemma",
+            by=Check.BY_RESULT,
+            using="test.lemma",
+            at=({t: t / 2},),
+        )
         return d.result(sp.Symbol("S"), value, symbols=(Symbol(t, "t"), Symbol(x, "x")), verdict=NP)
 
     def unproved_lemma(d):
@@ -242,6 +266,8 @@ E = gamma * (A1**2 + A1 * A2) / 7  # an energy quadratic in the amplitudes
 def _scale_free(scale):
     """E / E_s unchanged when every amplitude, and the scale's A, is multiplied by lambda."""
     return sp.Subs(E / scale, (A1, A2, A), (lam * A1, lam * A2, lam * A)), E / scale
+
+
 SCALE = sp.Symbol("E_s", positive=True)
 
 
@@ -308,7 +334,9 @@ def test_proved_relative_to_a_definition(monkeypatch):
 
     def normalised(d):
         value = d.use("test.scale").rhs
-        ratio = d.step(sp.Subs(E / value, A2, A1), 2 * A1**2 / (7 * A**2), rule="the energy in units of the scale")
+        ratio = d.step(
+            sp.Subs(E / value, A2, A1), 2 * A1**2 / (7 * A**2), rule="the energy in units of the scale"
+        )
         return d.result(sp.Symbol("e"), ratio, symbols=(Symbol(A1, "A_1"), Symbol(A, "A")), verdict=NP)
 
     _register(monkeypatch, "test.scale", scale)

@@ -113,8 +113,14 @@ def test_the_image_split_with_an_image_of_the_wrong_sign_fails(session):
         d.step(by.lhs, wrong, rule="r", by=Check.BY_RESULT, using="greens.log_series", at=at)
     d.step(by.lhs, by.rhs, rule="r", by=Check.BY_RESULT, using="greens.log_series", at=at)
     with pytest.raises(StepError, match="occurs in neither side"):  # the free-space series left out
-        d.step(by.lhs, by.rhs, rule="r", by=Check.BY_RESULT, using="greens.log_series",
-               at=[{g.t: g.Lless / (2 * g.Lgreater), g.x: g.delta}])
+        d.step(
+            by.lhs,
+            by.rhs,
+            rule="r",
+            by=Check.BY_RESULT,
+            using="greens.log_series",
+            at=[{g.t: g.Lless / (2 * g.Lgreater), g.x: g.delta}],
+        )
 
 
 def test_the_representation_is_the_identity_with_the_boundary_put_in(session):

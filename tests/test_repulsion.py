@@ -344,7 +344,7 @@ def test_the_energy_scale_is_a_definition_that_the_steps_check(session):
     import sympy as sp
 
     from capsym.engine import Check, Derivation, StepError
-    from capsym.sections.repulsion import GAMMA, _A
+    from capsym.sections.repulsion import _A, GAMMA
 
     r = session.derive("repulsion.normalisation")
     assert r.tie == "definition" and not session.proved(r.key)

@@ -136,9 +136,8 @@ def _rename_bound(expr: sp.Basic) -> sp.Basic:
     def walk(e: sp.Basic, depth: int) -> sp.Basic:
         if not isinstance(e, sp.Basic) or not e.args:
             return e
-        if (
-            isinstance(e, _LIMITED)
-            and all(isinstance(lim[0], sp.Symbol) and len(lim) == 3 for lim in e.limits)
+        if isinstance(e, _LIMITED) and all(
+            isinstance(lim[0], sp.Symbol) and len(lim) == 3 for lim in e.limits
         ):
             mapping, limits = {}, [None] * len(e.limits)
             level = depth

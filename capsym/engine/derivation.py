@@ -20,7 +20,7 @@ from capsym.engine.checks import (
     is_zero,
 )
 from capsym.engine.printed import read_printed
-from capsym.engine.results import TIES, Result, Step, Symbol, Verdict
+from capsym.engine.results import Result, Step, Symbol, Verdict
 
 if TYPE_CHECKING:
     from capsym.engine.registry import Session
@@ -152,7 +152,9 @@ class Derivation:
         registered under ``key`` (which the derivation then uses: this result is proved
         only if that one is) into the sides, once for each substitution of its free
         symbols in ``at``, and checks the identity that remains.  Each instance must occur
-        in a side; each value must have the assumptions of the symbol it replaces.
+        in a side; each value must have the assumptions of the symbol it replaces.  The used
+        result's conditions beyond its symbols' assumptions (say 0 < t < 1) are words, not
+        checked: ``rule`` must say why they hold.
 
         ``region`` (a relation such as ``L <= L'``) takes the step for that region: if the
         relation does not hold for all values it is checked with the region assumed, one of
@@ -165,8 +167,6 @@ class Derivation:
         if (using is not None or at) and by is not Check.BY_RESULT:
             raise ValueError("using= and at= go with by=Check.BY_RESULT")
         lhs, rhs = _sympify(lhs), _sympify(rhs)
-        if by is Check.BY_RESULT:
-            return self._by_result(lhs, rhs, rule=rule, label=label, using=using, at=at)
         if lhs == rhs or self._unfold(lhs) == self._unfold(rhs):
             # SymPy computed one side from the other before the step was taken: there is
             # nothing left to check, and the record says so instead of calling it an identity
@@ -176,6 +176,8 @@ class Derivation:
                 raise StepError(self.key, rule, lhs, rhs, CheckFailed("; ".join(violations)))
             self._steps.append(Step(lhs, rhs, rule, Check.COMPUTED, COMPUTED_DETAIL, label))
             return rhs
+        if by is Check.BY_RESULT:
+            return self._by_result(lhs, rhs, rule=rule, label=label, using=using, at=at)
         sides = (self._unfold(lhs), self._unfold(rhs))
         assume = None
         if region is not None:
@@ -209,7 +211,9 @@ class Derivation:
                 assumed += f", ${sp.latex(fresh)} {relation} 0$"
             detail = ", ".join([*filter(None, [detail]), f"for ${sp.latex(region)}$ assumed ({assumed})"])
         elif region is not None:
-            detail = ", ".join([*filter(None, [detail]), f"taken for ${sp.latex(region)}$ (it holds for all values)"])
+            detail = ", ".join(
+                [*filter(None, [detail]), f"taken for ${sp.latex(region)}$ (it holds for all values)"]
+            )
         if used := sorted(map(str, (_free(lhs) | _free(rhs)) & self._definitions.keys())):
             detail = ", ".join([*filter(None, [detail]), f"with the definition of {', '.join(used)}"])
         self._steps.append(
@@ -240,7 +244,6 @@ class Derivation:
         if isinstance(used.rhs, sp.MatrixBase) or isinstance(used.lhs, sp.MatrixBase):
             fail(f"{using} is a vector: substitute its entries' results instead")
         free = _free(used.lhs) | _free(used.rhs)
-        bound = _bound(lhs) | _bound(rhs)
         sides = (self._unfold(lhs), self._unfold(rhs))
         shown = []
         for subs in at or ({},):
@@ -255,7 +258,7 @@ class Derivation:
                     fail(f"{symbol} = {value} is not known to be {', '.join(lacking)}, as {symbol} is")
             instance = used.lhs.subs(subs, simultaneous=True)
             value = used.rhs.subs(subs, simultaneous=True)
-            if _free(instance) & bound:
+            if _free(instance) & (_bound(sides[0]) | _bound(sides[1])):
                 fail(f"the instance of {using} names a variable bound in the step: it could be captured")
             if not any(side.has(instance) for side in sides):
                 fail(f"{using} at {subs}: its left side {instance} occurs in neither side")
@@ -263,7 +266,7 @@ class Derivation:
             shown.append(", ".join(f"${sp.latex(k)} = {sp.latex(v)}$" for k, v in subs.items()))
         start = time.perf_counter()
         try:
-            outcome, cached = self._session.check(Check.IDENTITY, *sides, {})
+            _, cached = self._session.check(Check.IDENTITY, *sides, {})
         except CheckFailed as why:
             raise StepError(self.key, rule, lhs, rhs, why) from None
         where = "; ".join(f"at {s}" for s in shown if s)
@@ -486,7 +489,9 @@ class Derivation:
             values = {k: _substitute(v, assume) for k, v in meaning.items()}
             undecided = [k for k, v in values.items() if v.has(sp.Min, sp.Max, sp.Piecewise, sp.Abs, sp.sign)]
             if undecided:
-                raise VerdictError(f"{where}: in {case} the region does not decide {sorted(map(str, undecided))}")
+                raise VerdictError(
+                    f"{where}: in {case} the region does not decide {sorted(map(str, undecided))}"
+                )
             # the sides of the steps taken for this region (or for every one), in it
             sides = {
                 _substitute(_sympify(x).xreplace(meaning), assume)
@@ -571,10 +576,14 @@ def _signs_of(case, where: str) -> tuple[sp.Expr, frozenset]:
     elif type(case) in _SIGNS:
         allowed = _SIGNS[type(case)]
     else:
-        raise VerdictError(f"{where}: a region is a relation a < b, a <= b, a > b, a >= b or a = b, not {case}")
+        raise VerdictError(
+            f"{where}: a region is a relation a < b, a <= b, a > b, a >= b or a = b, not {case}"
+        )
     difference = sp.expand(case.lhs - case.rhs)
     if difference.is_real is not True or not difference.free_symbols:
-        raise VerdictError(f"{where}: the region compares {difference}, which is not a real variable quantity")
+        raise VerdictError(
+            f"{where}: the region compares {difference}, which is not a real variable quantity"
+        )
     return difference, frozenset(allowed)
 
 
@@ -597,7 +606,9 @@ def _cover(cases, where: str) -> tuple[sp.Expr, list[frozenset]]:
     return difference, signs
 
 
-def _assume(difference: sp.Expr, signs: frozenset, where: str, avoid: Iterable[str] = ()) -> tuple[dict, dict]:
+def _assume(
+    difference: sp.Expr, signs: frozenset, where: str, avoid: Iterable[str] = ()
+) -> tuple[dict, dict]:
     """A substitution that makes ``difference`` take only the given signs: one of its
     symbols solved for in terms of a new variable of that sign (the others keep theirs);
     and the new variable in terms of the old ones, to state what was found.  The new

@@ -707,7 +707,8 @@ def normalisation(d: Derivation):
     value = GAMMA * _A**2
     return d.result(
         E_scale,
-        value,        symbols=(*described(among=value), Symbol(_A, "amplitude of the contact lines", "m")),
+        value,
+        symbols=(*described(among=value), Symbol(_A, "amplitude of the contact lines", "m")),
         conditions=(WALLS, "small slopes, k A << 1: exactly quadratic"),
         printed=GAMMA * A_2,
         printed_tex=r"\text{we normalize the capillary energy by $\gamma A_2$}",
