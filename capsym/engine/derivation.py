@@ -214,8 +214,9 @@ class Derivation:
             detail = ", ".join(
                 [*filter(None, [detail]), f"taken for ${sp.latex(region)}$ (it holds for all values)"]
             )
-        if used := sorted(map(str, (_free(lhs) | _free(rhs)) & self._definitions.keys())):
-            detail = ", ".join([*filter(None, [detail]), f"with the definition of {', '.join(used)}"])
+        if used := sorted((_free(lhs) | _free(rhs)) & self._definitions.keys(), key=str):
+            named = ", ".join(f"${sp.latex(x)}$" for x in used)
+            detail = ", ".join([*filter(None, [detail]), f"with the definition of {named}"])
         self._steps.append(
             Step(
                 lhs,
