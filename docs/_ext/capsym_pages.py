@@ -80,9 +80,11 @@ def _result_page(result, proved: bool, latex) -> str:
         where.append(f"eq. `{result.label}`")
     lines = [f"# {prose(result.title, _md)}", "", "; ".join(where) + ".", ""]
     parts = latex.steps(result)
-    premises = [p for p in parts if p[0].check.value == "premise"]
-    taken = [p for p in parts if p[0].check.value != "premise"]
-    for heading, items in (("Premises", premises), ("Steps", taken)):
+    kind = {"premise": "Premises", "definition": "Definitions"}
+    grouped = {heading: [] for heading in (*kind.values(), "Steps")}
+    for p in parts:
+        grouped[kind.get(p[0].check.value, "Steps")].append(p)
+    for heading, items in grouped.items():
         if not items:
             continue
         lines += [f"## {heading}", ""]
