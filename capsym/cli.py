@@ -126,7 +126,7 @@ def _derive_all(session, progress: bool, jobs: int = 1):
             print(f"[{next(done):>3}/{len(todo)}] {key} ... {status}", file=sys.stderr, flush=True)
 
     seconds, failed = derive_many(session, [e.key for e in todo], jobs=jobs, progress=show)
-    rows = [(session.derive(e.key), seconds[e.key]) for e in todo if e.key not in failed]
+    rows = [(session.outline(e.key), seconds[e.key]) for e in todo if e.key not in failed]
     failures = [(e, failed[e.key]) for e in todo if e.key in failed]
     return rows, failures
 
@@ -202,9 +202,11 @@ def _check(args) -> int:
         derived_itself = (
             f"{sum(r.printed_is_derived for r, _ in rows)} transcriptions are the derived expression itself"
         )
-        from capsym.engine.printed import parser_available
+        from capsym.engine.printed import NO_PARSER
 
-        if not parser_available():
+        # read from the results (a recalled result was read when it was derived, by the
+        # parser runtime its stamp records), without loading the parser
+        if any(r.reading_detail == NO_PARSER for r, _ in rows):
             # without antlr every reading is "unparsed": say why rather than count them
             print(
                 "printed forms not read: SymPy's LaTeX parser needs antlr4-python3-runtime 4.11 "
@@ -269,7 +271,7 @@ def _errata(args) -> int:
     session = _session(True)
     rows, failures = _derive_all(session, progress=False, jobs=_default_jobs())
     session.save()
-    errata = [r for r, _ in rows if r.verdict.is_erratum]
+    errata = [session.derive(r.key) for r, _ in rows if r.verdict.is_erratum]
     if args.json:
         out = [
             {
@@ -458,7 +460,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run a command; every error a user can cause ends in one line on stderr and exit 2."""
     command = "capsym"
     try:
-        parser = _parser()
+        parser = _parser(_command(sys.argv[1:] if argv is None else argv))
         args = parser.parse_args(argv)
         command = f"capsym {args.command}"
         return args.run(args)
@@ -480,7 +482,21 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
 
 
-def _parser() -> argparse.ArgumentParser:
+def _command(argv: list[str]) -> str | None:
+    """The command word of ``argv`` (the top level has no options that take a value)."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
+#: commands whose parsers import more than the command itself needs (the scene group
+#: imports the meniscus solver and SciPy, bench NumPy): added in full only when run or for
+#: the whole parser (--help, the documentation), so that ``capsym check`` does not import them
+_HEAVY = ("bench", "scene")
+
+
+def _parser(command: str | None = None) -> argparse.ArgumentParser:
+    """capsym's parser; with ``command`` (the one to be run), the other heavy commands are
+    listed without their options."""
+    full = command is None or command in _HEAVY or command not in _COMMANDS
     parser = _Parser(prog="capsym", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("check", help="re-derive every result and check every step")
@@ -504,10 +520,11 @@ def _parser() -> argparse.ArgumentParser:
         p = sub.add_parser(name, help=f"regenerate {what}")
         p.add_argument("--check", action="store_true", help="fail if the committed copy is stale")
         p.set_defaults(run=run)
-    from capsym.bench import TABLES
-
     p = sub.add_parser("bench", help="speed against error")
-    p.add_argument("what", nargs="?", default="all", choices=["all", *TABLES])
+    if full:
+        from capsym.bench import TABLES
+
+        p.add_argument("what", nargs="?", default="all", choices=["all", *TABLES])
     p.add_argument(
         "--points", type=_number(int, lo=1, hi=10**7), default=10**6, help="points for the numeric benchmark"
     )
@@ -533,8 +550,15 @@ def _parser() -> argparse.ArgumentParser:
         help="bootstrap replicates for the uncertainty (0 to 1e4, default 100)",
     )
     p.set_defaults(run=_fit)
-    _scene_commands(sub)
+    if full:
+        _scene_commands(sub)
+    else:
+        sub.add_parser("scene", help="model a scene file: explain, energy, run, sweep")
     return parser
+
+
+#: every command of the parser
+_COMMANDS = ("check", "list", "errata", "latex", "codegen", "bench", "migrate", "fit", "scene")
 
 
 def _scene_commands(sub) -> None:

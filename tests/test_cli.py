@@ -35,11 +35,15 @@ def test_check_table_and_progress(derived, capsys):
 
 def test_check_says_why_printed_forms_were_not_read(derived, monkeypatch, capsys):
     """Without antlr (a bare install) the check says the parser is missing, not that
-    every printed form "could not be parsed"."""
-    from capsym.engine import printed
+    every printed form "could not be parsed" (on a few planar results with printed forms,
+    derived again without the parser)."""
+    from capsym.engine import printed, registry
 
+    keep = [e.key for e in entries() if e.key.startswith("planar.") and not derived.derive(e.key).depends]
+    keep = [k for k in keep if derived.derive(k).printed_tex][:2]
+    monkeypatch.setattr(registry, "_REGISTRY", {k: registry._REGISTRY[k] for k in keep})
     monkeypatch.setattr(printed, "_parser", lambda: None)
-    assert main(["check"]) == 0
+    assert main(["check", "--no-cache"]) == 0
     out = capsys.readouterr().out
     assert "printed forms not read: SymPy's LaTeX parser needs antlr4-python3-runtime" in out
     assert "could not be parsed" not in out
@@ -101,3 +105,27 @@ def test_generated_latex_is_fresh_and_deterministic(derived, check_cache):
 def test_check_flags_pass_on_a_fresh_tree(derived, cmd, monkeypatch, tmp_path):
     monkeypatch.chdir(tmp_path)  # the generated files are found from the package, not the working directory
     assert main(cmd) == 0
+
+
+def test_check_imports_neither_the_scene_solver_nor_the_benchmarks():
+    """The parser of ``capsym check`` lists the scene and bench commands without importing
+    them (the meniscus solver, SciPy, the benchmarks' NumPy: a second of a warm check)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from capsym.cli import _parser; _parser('check').parse_args(['check']); "
+        "print(*(m in sys.modules for m in ('capsym.scene', 'capsym.bench', 'scipy')))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["False", "False", "False"]
+
+
+def test_the_lean_parser_lists_the_commands_of_the_full_one():
+    from capsym.cli import _parser
+
+    def commands(parser):
+        (group,) = [a for a in parser._actions if a.dest == "command"]
+        return [(a.dest, a.help) for a in group._choices_actions]
+
+    assert commands(_parser("check")) == commands(_parser()) and len(commands(_parser())) == 9

@@ -1,6 +1,7 @@
 """Deriving in worker processes: each result once, the same results, failures reported."""
 
 import os
+import pickle
 
 import sympy as sp
 
@@ -11,9 +12,17 @@ from capsym.engine.parallel import derive_many, parallel_available
 x = sp.Symbol("x", positive=True)
 
 
+class Shown(sp.Function):
+    """A function whose expressions cannot be pickled."""
+
+    def __reduce_ex__(self, protocol):
+        raise pickle.PicklingError("Shown is not pickled")
+
+
 def _registry(monkeypatch, log):
-    """Six derivations: a chain of uses, one used by two others, one failing, one whose pickle
-    would change it (an unevaluated floor) and one that uses the failing one."""
+    """Six derivations: a chain of uses, one used by two others, one failing, one that cannot
+    be pickled (an expression of a class defined in the derivation) and one that uses the
+    failing one."""
 
     def note(d):
         with log.open("a") as f:  # appended by whichever process derives it
@@ -45,10 +54,9 @@ def _registry(monkeypatch, log):
         note(d)
         d.use("t.broken")
 
-    def rounding(d):
+    def local(d):
         note(d)
-        shown = sp.floor(sp.Rational(29032809987, 16465619974), evaluate=False)
-        value = d.step(shown + sp.cos(x) ** 2, 1 + sp.cos(x) ** 2, rule="the floor of 1.76")
+        value = d.step(Shown(x) + sp.cos(x) ** 2 + sp.sin(x) ** 2, Shown(x) + 1, rule="Pythagoras")
         return d.result(sp.Symbol("F"), value, symbols=(Symbol(x, "x"),), verdict=_not_printed())
 
     funcs = {
@@ -57,7 +65,7 @@ def _registry(monkeypatch, log):
         "t.square": square,
         "t.broken": broken,
         "t.uses_broken": uses_broken,
-        "t.rounding": rounding,
+        "t.local": local,
     }
     table = {k: registry.Entry(k, k, "s", None, f) for k, f in funcs.items()}
     sections.load()  # first: a section imported under the patch would register into it
@@ -94,16 +102,16 @@ def test_workers_derive_each_result_once_and_agree_with_one_process(monkeypatch,
         assert [(s.lhs, s.rhs, s.check) for s in a.steps] == [(s.lhs, s.rhs, s.check) for s in b.steps]
     assert set(failed_one) == set(failed_two) == {"t.broken", "t.uses_broken"}
     assert "one is two" in failed_two["t.uses_broken"]
-    # the results that pickle derived once each; the floor derived again by the session
+    # the results that pickle derived once each; the unpicklable one derived again by the session
     # itself (with its check recalled from the worker's); the broken one in each user
-    assert sorted(k for k in derived if k not in ("t.broken", "t.rounding")) == sorted(
+    assert sorted(k for k in derived if k not in ("t.broken", "t.local")) == sorted(
         ["t.base", "t.square", "t.chain", "t.uses_broken"]
     )
-    assert derived.count("t.rounding") == 2 and 1 <= derived.count("t.broken") <= 2
+    assert derived.count("t.local") == 2 and 1 <= derived.count("t.broken") <= 2
     assert two.proofs == one.proofs  # every check run once across the workers
     two.save()
     back = Session(tmp_path / "two" / "checks.json")
-    assert back.recall("t.chain") is not None and back.recall("t.rounding") is None
+    assert back.recall("t.chain") is not None and back.recall("t.local") is None
 
 
 def test_workers_recall_what_is_cached(monkeypatch, tmp_path):
@@ -112,4 +120,4 @@ def test_workers_recall_what_is_cached(monkeypatch, tmp_path):
     again = Session(tmp_path / "warm" / "checks.json")
     _, failures = derive_many(again, keys, jobs=2)
     assert again.recalled == 3 and set(failures) == {"t.broken", "t.uses_broken"}
-    assert again.proofs == 0 and again.hits >= 1  # the floor's check comes from the cache
+    assert again.proofs == 0 and again.hits >= 1  # the unpicklable one's check comes from the cache

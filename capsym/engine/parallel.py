@@ -21,7 +21,6 @@ import ast
 import inspect
 import itertools
 import multiprocessing
-import pickle
 import sys
 import textwrap
 import time
@@ -30,7 +29,7 @@ from collections.abc import Callable, Iterable
 from multiprocessing.connection import wait
 
 from capsym.engine.derivation import StepError, VerdictError
-from capsym.engine.registry import Session, _survives_pickling, entries
+from capsym.engine.registry import Session, _pickled, entries
 
 __all__ = ["derive_many", "parallel_available"]
 
@@ -67,11 +66,11 @@ def derive_many(
     for key in keys:
         start = time.perf_counter()
         try:
-            recalled = session.recall(key)
+            recalled = session.holds(key)  # unpickled only when asked for
         except (StepError, VerdictError) as err:
             _note(progress, failures, seconds, key, time.perf_counter() - start, str(err))
             continue
-        if recalled is None:
+        if not recalled:
             todo.append(key)
         else:
             _note(progress, failures, seconds, key, time.perf_counter() - start, None)
@@ -163,7 +162,7 @@ class _Pool:
 
     def _ready(self, key: str, uses: dict[str, set[str]]) -> bool:
         return all(
-            self.state.get(u) in ("done", "failed", "local") or u in self.session._results
+            self.state.get(u) in ("done", "failed", "local") or u in self.session._outlines
             for u in uses.get(key, ())
         )
 
@@ -195,10 +194,7 @@ class _Pool:
         elif blob is None:
             self.state[key] = "local"  # its pickle would change it: derived again here
         elif self.state.get(key) != "done":
-            s._results[key] = pickle.loads(blob)
-            if fresh:
-                s._fresh.add(key)
-                s._survivors.add(key)
+            s._adopt_pickled(key, *blob, fresh=fresh)  # unpickled here only if asked for
             self.state[key] = "done"
             self.log.append(("result", key, blob))
         if self.state[key] == "local":
@@ -262,7 +258,7 @@ def _by_dependents(todo: list[str], uses: dict[str, set[str]]) -> list[str]:
 def _worker(conn, session: Session) -> None:
     """A worker's loop: derive what it is given, report each result as it is done."""
     derive = session.derive
-    received: dict[str, bytes] = {}  # results derived elsewhere, unpickled when first used
+    received: dict[str, tuple] = {}  # results derived elsewhere, unpickled when first used
     marks = {"cache": len(session._cache), "counts": [getattr(session, n) for n in _COUNTERS]}
 
     def apply(updates) -> None:
@@ -274,9 +270,9 @@ def _worker(conn, session: Session) -> None:
         marks["cache"] = len(session._cache)
 
     def have(key: str):
-        if key not in session._results and key in received:
-            session._results[key] = pickle.loads(received.pop(key))
-        return session._results.get(key) or session.recall(key)
+        if key in received:
+            session._adopt_pickled(key, *received.pop(key), fresh=False)
+        return session.recall(key)
 
     def report(key, result, took, error, top) -> None:
         checks = dict(itertools.islice(session._cache.items(), marks["cache"], None))
@@ -284,9 +280,9 @@ def _worker(conn, session: Session) -> None:
         counts = [getattr(session, n) for n in _COUNTERS]
         delta = [a - b for a, b in zip(counts, marks["counts"], strict=True)]
         marks["counts"] = counts
-        blob = None
-        if result is not None and _survives_pickling(result):
-            blob = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
+        blob = None  # the pickle, whether it is unpickled with evaluation off, the outline
+        if result is not None and (packed := _pickled(result)) is not None:
+            blob = (*packed, session.outline(key))
         conn.send(("done", key, blob, checks, took, delta, key in session._fresh, error, top))
 
     def run(key: str, top: bool):

@@ -211,6 +211,10 @@ def _slash_fractions(tex: str) -> str:
     return tex
 
 
+#: the reading of every printed form where SymPy's LaTeX parser cannot run
+NO_PARSER = "the LaTeX parser needs antlr4-python3-runtime 4.11"
+
+
 def _parser():
     try:
         from sympy.parsing.latex import parse_latex
@@ -231,7 +235,7 @@ def read_printed(tex: str, printed: sp.Basic, same: Callable[[sp.Basic, sp.Basic
     ``same`` (the identity checker)."""
     parse = _parser()
     if parse is None:
-        return Reading("unparsed", "the LaTeX parser needs antlr4-python3-runtime 4.11")
+        return Reading("unparsed", NO_PARSER)
     if tex.lstrip().startswith("\\text"):
         return Reading("unparsed", "a statement in words")
     if isinstance(printed, sp.MatrixBase):
