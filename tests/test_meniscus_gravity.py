@@ -33,14 +33,23 @@ from capsym.meniscus import (
 )
 
 sys.path.insert(0, str(Path(__file__).parent))  # the multipole reference lives beside the tests
-mp.mp.dps = 30
+DIGITS = 30  # mpmath's precision for the references, set in each test that uses it (mp.workdps)
 
 
 def _disk_energy(n, h, a, lc):
     """(pi/2)(1 + delta_n0) h^2 x (K_(n-1)(x) + K_(n+1)(x)) / (2 K_n(x)), x = a/lc, gamma = 1."""
-    x = mp.mpf(a) / lc
-    k = mp.besselk
-    return mp.pi / 2 * (2 if n == 0 else 1) * mp.mpf(h) ** 2 * x * (k(n - 1, x) + k(n + 1, x)) / (2 * k(n, x))
+    with mp.workdps(DIGITS):
+        x = mp.mpf(a) / lc
+        k = mp.besselk
+        return (
+            mp.pi
+            / 2
+            * (2 if n == 0 else 1)
+            * mp.mpf(h) ** 2
+            * x
+            * (k(n - 1, x) + k(n + 1, x))
+            / (2 * k(n, x))
+        )
 
 
 def _warped_circle(centre, a, warp=0.3):
@@ -68,20 +77,27 @@ def test_one_pinned_disk_matches_the_closed_form(n, a_over_lc):
     r, phi = np.array([1.0001 * a, 1.001 * a, 1.05 * a, 1.5 * a, 3 * a]), np.array([0.3, 1.0, 0.3, 2.0, -1.0])
     z = 0.2 - 0.1j + r * np.exp(1j * phi)
     k = mp.besselk
-    exact = [
-        float(h * k(n, rk / lc) / k(n, a / lc) * mp.cos(n * (pk - 0.4)))
-        for rk, pk in zip(r, phi, strict=True)
-    ]
+    with mp.workdps(DIGITS):
+        exact = [
+            float(h * k(n, rk / lc) / k(n, a / lc) * mp.cos(n * (pk - 0.4)))
+            for rk, pk in zip(r, phi, strict=True)
+        ]
     assert sol.height(z.real, z.imag) == pytest.approx(exact, abs=1e-10 * h)
     # the slope: radial K_n' = -(K_(n-1) + K_(n+1))/2, and the angular part
-    radial = [
-        float(-h * (k(n - 1, rk / lc) + k(n + 1, rk / lc)) / (2 * lc * k(n, a / lc)) * mp.cos(n * (pk - 0.4)))
-        for rk, pk in zip(r, phi, strict=True)
-    ]
-    angular = [
-        float(-h * n * k(n, rk / lc) / (rk * k(n, a / lc)) * mp.sin(n * (pk - 0.4)))
-        for rk, pk in zip(r, phi, strict=True)
-    ]
+    with mp.workdps(DIGITS):
+        radial = [
+            float(
+                -h
+                * (k(n - 1, rk / lc) + k(n + 1, rk / lc))
+                / (2 * lc * k(n, a / lc))
+                * mp.cos(n * (pk - 0.4))
+            )
+            for rk, pk in zip(r, phi, strict=True)
+        ]
+        angular = [
+            float(-h * n * k(n, rk / lc) / (rk * k(n, a / lc)) * mp.sin(n * (pk - 0.4)))
+            for rk, pk in zip(r, phi, strict=True)
+        ]
     gx = np.array(radial) * np.cos(phi) - np.array(angular) * np.sin(phi)
     gy = np.array(radial) * np.sin(phi) + np.array(angular) * np.cos(phi)
     slope = sol.slope(z.real, z.imag)
@@ -119,29 +135,31 @@ def test_a_disk_in_a_circular_container(a_over_lc):
         lc=lc,
         tol=1e-12,
     )
-    x, y = mp.mpf(a) / lc, mp.mpf(big) / lc
     k, i = mp.besselk, mp.besseli
+    with mp.workdps(DIGITS):
+        x, y = mp.mpf(a) / lc, mp.mpf(big) / lc
 
-    def radial(s):  # the mode vanishing on r = R, 1 on r = a
-        return (k(n, s) * i(n, y) - i(n, s) * k(n, y)) / (k(n, x) * i(n, y) - i(n, x) * k(n, y))
+        def radial(s):  # the mode vanishing on r = R, 1 on r = a
+            return (k(n, s) * i(n, y) - i(n, s) * k(n, y)) / (k(n, x) * i(n, y) - i(n, x) * k(n, y))
 
-    slope = mp.diff(radial, x) / lc
-    total = -mp.pi / 2 * h**2 * a * slope
-    assert sol.total_energy == pytest.approx(float(total), rel=1e-11)
+        slope = mp.diff(radial, x) / lc
+        total = float(-mp.pi / 2 * h**2 * a * slope)
+    assert sol.total_energy == pytest.approx(total, rel=1e-11)
 
 
 def test_a_free_disk_heaves_and_tilts_against_the_displaced_liquid():
     a, lc, hflat, dip = 1.0, 0.8, 0.05, 0.03
     sol = solve([Particle(Circle((0, 0), a), hflat + undulation(1, dip), free=True)], lc=lc, tol=1e-12)
-    x = mp.mpf(a) / lc
     k = mp.besselk
-    q0 = x * k(1, x) / k(0, x)
-    heave = -2 * hflat * q0 / (2 * q0 + x**2)  # meniscus.gravity_free: E stationary in C
-    q1 = x * (k(0, x) + k(2, x)) / (2 * k(1, x))
-    # E_p = (pi/2)(d + p a)^2 q1 + (p^2/2)(pi a^2 + pi a^4/(4 lc^2)), stationary in p
-    tilt = -dip * q1 / (a * q1 + a * (1 + x**2 / 4))
-    assert sol.heave[0] == pytest.approx(float(heave), rel=1e-11)
-    assert sol.tilt[0] == pytest.approx([float(tilt), 0.0], rel=1e-11, abs=1e-15)
+    with mp.workdps(DIGITS):
+        x = mp.mpf(a) / lc
+        q0 = x * k(1, x) / k(0, x)
+        heave = float(-2 * hflat * q0 / (2 * q0 + x**2))  # meniscus.gravity_free: E stationary in C
+        q1 = x * (k(0, x) + k(2, x)) / (2 * k(1, x))
+        # E_p = (pi/2)(d + p a)^2 q1 + (p^2/2)(pi a^2 + pi a^4/(4 lc^2)), stationary in p
+        tilt = float(-dip * q1 / (a * q1 + a * (1 + x**2 / 4)))
+    assert sol.heave[0] == pytest.approx(heave, rel=1e-11)
+    assert sol.tilt[0] == pytest.approx([tilt, 0.0], rel=1e-11, abs=1e-15)
 
 
 @pytest.mark.parametrize("lc", [0.3, 1.0, 10.0])
