@@ -135,3 +135,24 @@ def test_the_representation_is_the_identity_with_the_boundary_put_in(session):
     d = Derivation("test.bi", title="t", section="s", label=None, session=session)
     with pytest.raises(StepError):
         d.step(step.lhs, r.printed, rule="the printed signs")
+
+
+def test_the_remainder_coefficient_is_proved_from_the_green_function(session):
+    """c_n is checked against the annulus Green's function's own coefficient, region by region."""
+    r = session.derive("greens.remainder_coefficient")
+    assert r.tie == "regions" and session.proved("greens.remainder_coefficient")
+    assert "greens.annulus_green" in r.depends and "greens.image_split" not in r.depends
+    assert {s.check for s in r.steps} == {Check.IDENTITY}
+
+
+def test_a_remainder_coefficient_with_a_sign_lost_fails(monkeypatch):
+    """One of the four ratios' powers with the wrong sign: the regions' steps do not check."""
+    from capsym.engine import Session, StepError
+
+    def wrong():
+        p, q, r, s = (ratio**g.n for ratio in g._REMAINDER_RATIOS)
+        return (p + q - r + s) / (1 - g._ratio ** (-2 * g.n)) / (2 * sp.pi * g.n)
+
+    monkeypatch.setattr(g, "remainder_coefficient", wrong)
+    with pytest.raises(StepError, match="for L < L'"):
+        Session().derive("greens.remainder_coefficient")

@@ -370,25 +370,35 @@ def image_split(d: Derivation):
 
 @_green("greens.remainder_coefficient", title="Fourier coefficients of the remainder, and their bound")
 def remainder_coefficient_result(d: Derivation):
-    series = next(s for s in sp.Add.make_args(d.use("greens.image_split").rhs) if isinstance(s, sp.Sum))
-    coefficient = d.step(
-        series.function / sp.cos(n * delta),
-        remainder_coefficient(),
-        rule="the coefficient of cos n(theta - theta') in the remainder series",
-    )
+    # from the annulus Green's function itself (not from greens.image_split, whose series
+    # was built from this coefficient): its n-th coefficient less the three logarithms' terms
+    _, term = d.use("greens.annulus_green").rhs
+    coefficient = sp.expand(term.subs(theta, thetap + delta) / sp.cos(n * delta))
+    free, post, ring = (Lless / Lgreater) ** n, _IMAGES[1] ** n, _IMAGES[0] ** n
+    remainder = remainder_coefficient()
+    for region, subs in _REGIONS.items():
+        d.step(
+            (coefficient - (free - post - ring) / (2 * sp.pi * n)).subs(subs),
+            remainder.subs(subs),
+            rule=f"for {region}: the coefficient of cos n(theta - theta') in G less the free-space term and the "
+            "images' terms (the three logarithms)",
+            region=_CLOSED_REGIONS[region],
+        )
     worst = {Lless: Rm, Lgreater: Rring}
     d.step(
-        _REMAINDER_RATIOS[0].subs(worst),
+        sp.Subs(_REMAINDER_RATIOS[0], tuple(worst), tuple(worst.values())),
         1 / _ratio,
         rule="its largest ratio, R_m^2 L_> / (R_ring^2 L_<), is R_m/R_ring at L_< = R_m, L_> = R_ring; the others "
         "are at most (R_m/R_ring)^2: |c_n| <= 2 (rho^-n + rho^-2n) / (2 pi n (1 - rho^-2n))",
     )
     return d.result(
         sp.Symbol("c_n"),
-        coefficient,
-        symbols=_described(coefficient),
-        conditions=(ANNULUS, "n >= 1"),
+        remainder,
+        symbols=_described(remainder),
+        conditions=(ANNULUS, "n >= 1", "(L_<, L_>) = (min, max) of (L, L')"),
         verdict=Verdict.NOT_PRINTED,
+        # in L_< and L_> it is each region's step: with L_< = min(L, L'), L_> = max(L, L')
+        regions=Regions(_MINMAX, tuple(_CLOSED_REGIONS.values())),
     )
 
 
