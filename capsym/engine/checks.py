@@ -217,62 +217,29 @@ def _index_dummy(lower: sp.Expr, upper: sp.Expr) -> sp.Dummy:
     return sp.Dummy("i", **facts)
 
 
-def _sum_terms_zero(expr: sp.Expr) -> bool:
-    """A sufficient condition: sums over the same range, gathered into one sum, have a
-    zero summand, and what lies outside every sum is zero.
+def _bound_terms_zero(expr: sp.Expr, kind: type) -> bool:
+    """A sufficient condition: definite sums (or integrals) over the same ranges, gathered
+    into one by linearity, have a zero summand (integrand), and what lies outside every one
+    of them is zero.
 
-    Only factors free of the summation index move inside a sum (the indices are dummies,
-    so a free symbol of the same name is never captured), and each index carries only the
-    assumptions its range implies.  Sums of a zero summand are zero as formal series.
-    """
-    dummies: dict[tuple, sp.Dummy] = {}
-    groups: dict[tuple, sp.Expr] = {}
-    outside = sp.S.Zero
-    for term in sp.Add.make_args(sp.expand(expr)):
-        factor, rest = term.as_independent(sp.Sum, as_Add=False)
-        if rest == 1:
-            outside += term
-            continue
-        if not isinstance(rest, sp.Sum) or factor.has(sp.Sum):
-            return False
-        summand, key, mapping = rest.function, [], {}
-        for k in reversed(range(len(rest.limits))):  # outermost first: its bounds are free
-            var, *bounds = rest.limits[k]
-            if len(bounds) != 2:
-                return False
-            lower, upper = (b.xreplace(mapping) for b in bounds)
-            key.append((lower, upper))
-            index = dummies.setdefault(tuple(key), _index_dummy(lower, upper))
-            mapping[var] = index
-        summand = summand.xreplace(mapping)
-        groups[tuple(key)] = groups.get(tuple(key), sp.S.Zero) + factor * summand
-    return _zero(outside) and all(_zero(inside) for inside in groups.values())
-
-
-def _integral_terms_zero(expr: sp.Expr) -> bool:
-    """A sufficient condition: definite integrals over the same ranges, gathered into one
-    integral by linearity, have a zero integrand, and what lies outside every integral is
-    zero.
-
-    The integrals' variables are already canonical (``_rename_bound``), so integrals over
-    the same ranges share them and integrals over different ranges or domains do not; only
-    factors free of the integration variables move inside, so a free symbol named like a
-    variable is never captured.  Like the sum rule, it treats the integrals as formal:
-    each is taken to exist.
+    The bound variables are already canonical (``_rename_bound``): binders over the same
+    ranges share them, each with only the assumptions its range implies, and binders over
+    different ranges do not.  Only factors free of the bound variables move inside, so a
+    free symbol named like one is never captured.  The sums and integrals are treated as
+    formal: each is taken to exist.
     """
     groups: dict[tuple, sp.Expr] = {}
     outside = sp.S.Zero
     for term in sp.Add.make_args(sp.expand(expr)):
-        factor, rest = term.as_independent(sp.Integral, as_Add=False)
+        factor, rest = term.as_independent(kind, as_Add=False)
         if rest == 1:
             outside += term
             continue
-        if not isinstance(rest, sp.Integral) or factor.has(sp.Integral):
+        if not isinstance(rest, kind) or factor.has(kind):
             return False
         if not all(len(lim) == 3 for lim in rest.limits):
             return False  # an indefinite integral: its variable is free in its value
-        bound = {lim[0] for lim in rest.limits}
-        if factor.free_symbols & bound:
+        if factor.free_symbols & {lim[0] for lim in rest.limits}:
             return False
         groups[rest.limits] = groups.get(rest.limits, sp.S.Zero) + factor * rest.function
     return _zero(outside) and all(_zero(inside) for inside in groups.values())
@@ -284,9 +251,7 @@ def _zero(expr: sp.Expr) -> bool:
         return True
     if _nonfinite(expr):
         return False
-    if expr.has(sp.Sum) and _sum_terms_zero(expr):
-        return True
-    if expr.has(sp.Integral) and _integral_terms_zero(expr):
+    if any(expr.has(kind) and _bound_terms_zero(expr, kind) for kind in (sp.Sum, sp.Integral)):
         return True
     rewrites = (
         sp.expand,

@@ -167,7 +167,8 @@ class Derivation:
         if (using is not None or at) and by is not Check.BY_RESULT:
             raise ValueError("using= and at= go with by=Check.BY_RESULT")
         lhs, rhs = _sympify(lhs), _sympify(rhs)
-        if lhs == rhs or self._unfold(lhs) == self._unfold(rhs):
+        sides = (self._unfold(lhs), self._unfold(rhs))
+        if lhs == rhs or sides[0] == sides[1]:
             # SymPy computed one side from the other before the step was taken: there is
             # nothing left to check, and the record says so instead of calling it an identity
             if any(_nonfinite(e) for e in _entries(lhs)):
@@ -177,8 +178,7 @@ class Derivation:
             self._steps.append(Step(lhs, rhs, rule, Check.COMPUTED, COMPUTED_DETAIL, label))
             return rhs
         if by is Check.BY_RESULT:
-            return self._by_result(lhs, rhs, rule=rule, label=label, using=using, at=at)
-        sides = (self._unfold(lhs), self._unfold(rhs))
+            return self._by_result(lhs, rhs, sides, rule=rule, label=label, using=using, at=at)
         assume = None
         if region is not None:
             try:
@@ -232,7 +232,7 @@ class Derivation:
         )
         return rhs
 
-    def _by_result(self, lhs, rhs, *, rule, label, using, at):
+    def _by_result(self, lhs, rhs, sides, *, rule, label, using, at):
         def fail(why: str):
             raise StepError(self.key, rule, lhs, rhs, CheckFailed(why))
 
@@ -245,7 +245,6 @@ class Derivation:
         if isinstance(used.rhs, sp.MatrixBase) or isinstance(used.lhs, sp.MatrixBase):
             fail(f"{using} is a vector: substitute its entries' results instead")
         free = _free(used.lhs) | _free(used.rhs)
-        sides = (self._unfold(lhs), self._unfold(rhs))
         shown = []
         for subs in at or ({},):
             for symbol, value in subs.items():
