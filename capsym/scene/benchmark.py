@@ -9,6 +9,7 @@ import numpy as np
 
 from capsym.meniscus import Circle, Particle, quadrupole, solve
 from capsym.meniscus import Micropost as PostHost
+from capsym.scene import scatter
 from capsym.scene.compile import Unreachable, _host_terms, _pair_values, _prepare, compile
 from capsym.scene.model import Micropost, Scene
 
@@ -49,12 +50,11 @@ def naive(scene: Scene):
     e, dr, dth, W1, W2, *_ = _pair_values("exact", 0, np.abs(d), prep.a[i], q1, q2, np.angle(d))
     u = np.exp(1j * np.angle(d))
     g = dr * u + dth * 1j * u / np.abs(d)
-    F = F.copy() - np.bincount(j, g.real, n) - 1j * np.bincount(j, g.imag, n)
-    F += np.bincount(i, g.real, n) + 1j * np.bincount(i, g.imag, n)
+    F = F - scatter.at(j, g, n) + scatter.at(i, g, n)
     for W, k in ((W1, i), (W2, j)):  # dE/dx_k = 2 Re(W_k dQe_k/dx), dQe/dx = -dQhost/dx
         fx = 2 * np.real(W * prep.dQhost[k, 0])
         fy = 2 * np.real(W * prep.dQhost[k, 1])
-        F += np.bincount(k, fx, n) + 1j * np.bincount(k, fy, n)
+        F += scatter.at(k, fx + 1j * fy, n)
     unit = scene.gamma * ell**2
     return (float(np.sum(E_host)) + float(np.sum(e))) * unit, np.column_stack([F.real, F.imag]) * unit / ell
 

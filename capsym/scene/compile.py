@@ -68,7 +68,15 @@ from capsym import pair as pairs
 from capsym.meniscus import Circle, Particle, Saddle, solve
 from capsym.meniscus import Micropost as PostHost
 from capsym.meniscus.heights import Constant, Undulation, _Sum
-from capsym.scene import far_sums, gradient_bounds, host_modes, post_reflection, tail_sums, three_body
+from capsym.scene import (
+    far_sums,
+    gradient_bounds,
+    host_modes,
+    post_reflection,
+    scatter,
+    tail_sums,
+    three_body,
+)
 from capsym.scene.model import Curved, Micropost, Scene, SceneError
 
 __all__ = ["Model", "StalePlan", "Unreachable", "compile"]
@@ -509,14 +517,14 @@ def _three_body(prep, qe, i_idx, j_idx, r, cluster_of, g_tail=0.0, cache=None):
     if "w" not in cache:
         w_ij = qe[j_idx] * prep.a[j_idx] ** 2 / r**4
         w_ji = qe[i_idx] * prep.a[i_idx] ** 2 / r**4
-        g = np.bincount(i_idx, w_ij, n) + np.bincount(j_idx, w_ji, n)
-        h = np.bincount(i_idx, w_ij**2, n) + np.bincount(j_idx, w_ji**2, n)
+        g = scatter.at_ends(i_idx, j_idx, w_ij, w_ji, n)
+        h = scatter.at_ends(i_idx, j_idx, w_ij**2, w_ji**2, n)
         cache["w"], cache["gh"] = (w_ij, w_ji), (g, h)
     (w_ij, w_ji), (g, h) = cache["w"], cache["gh"]
     same = np.flatnonzero(cluster_of[i_idx] == cluster_of[j_idx])  # the pairs inside a cluster
     i, j, wi, wj = i_idx[same], j_idx[same], w_ij[same], w_ji[same]
-    gc = np.bincount(i, wi, n) + np.bincount(j, wj, n)
-    hc = np.bincount(i, wi**2, n) + np.bincount(j, wj**2, n)
+    gc = scatter.at_ends(i, j, wi, wj, n)
+    hc = scatter.at_ends(i, j, wi**2, wj**2, n)
     g = g + g_tail
     return float(_THREE_BODY * np.sum(prep.a**4 * ((g**2 - h) - (gc**2 - hc))))
 
@@ -731,7 +739,7 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             if len(pairs):
                 i, j = pairs.T
                 r4 = np.abs(prep.z[j] - prep.z[i]) ** -4
-                g_each = g_each + np.bincount(i, w[j] * r4, n) + np.bincount(j, w[i] * r4, n)
+                g_each = g_each + scatter.at_ends(i, j, w[j] * r4, w[i] * r4, n)
         t = float(qe.max() * prep.a.max() ** 2 * _packing(prep, rc, 4))
         return _THREE_BODY * prep.a.max() ** 4 * t * float(np.sum(2 * g_each + t))
 
@@ -1076,9 +1084,9 @@ def compile(scene: Scene, *, tol=None, relative=None, plan=None, skin=0.0, _scal
             dy = 2 * np.real(W * -prep.dQhost[k, 1])
             geo = f2 if side == 2 else -f2
             f = geo - (dx + 1j * dy)
-            F += np.bincount(k, f.real, n) + 1j * np.bincount(k, f.imag, n)
+            F += scatter.at(k, f, n)
             # torque: dQe/dalpha = -2 i Q
-            T += np.bincount(k, -2 * np.real(W * (-2j) * prep.Q[k]), n)
+            T += scatter.at(k, -2 * np.real(W * (-2j) * prep.Q[k]), n)
         counts[m] = len(idx)
     if far_mode and rc < span:
         # the pairs not listed: their leading term summed (far_sums), the rest in ``tail``

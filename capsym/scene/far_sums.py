@@ -28,6 +28,8 @@ import math
 
 import numpy as np
 
+from capsym.scene import scatter
+
 __all__ = ["DENSE", "POINTS", "leading_sums", "pair_energy", "remainder"]
 
 #: particles up to which the sums are direct (N^2 complex terms, in blocks; measured: 0.47 s
@@ -100,11 +102,7 @@ def _listed(z, c, i_idx, j_idx, powers):
         # (z_j - z_i)^-p = (-1)^p (z_i - z_j)^-p
         v = c[j_idx] * k
         w = c[i_idx] * k * (-1) ** p
-        out.append(
-            np.bincount(i_idx, v.real, n)
-            + np.bincount(j_idx, w.real, n)
-            + 1j * (np.bincount(i_idx, v.imag, n) + np.bincount(j_idx, w.imag, n))
-        )
+        out.append(scatter.at_ends(i_idx, j_idx, v, w, n))
     return out
 
 

@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from capsym.scene import post_reflection as pr
+from capsym.scene import scatter
 from capsym.scene import three_body as tb
 
 #: end modes m summed; the rest bounded geometrically
@@ -222,7 +223,7 @@ def direct(z, a, D, centre, i_idx, j_idx):
     def gather(parts):
         idx = np.concatenate([k for k, _ in parts])
         v = np.concatenate([x for _, x in parts])
-        return np.bincount(idx, v.real, n_all) + 1j * np.bincount(idx, v.imag, n_all)
+        return scatter.at(idx, v, n_all)
 
     return E, gather(grad_parts), gather(W_parts)
 

@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from capsym.scene import scatter
+
 __all__ = ["beyond"]
 
 _BLOCK = 512
@@ -83,11 +85,7 @@ def beyond(z, rc: float, powers, *, weights=None, each: bool = False) -> dict:
         near = tree.query_ball_point(xy, rc, return_length=True).astype(float)  # z_i included
     else:  # the weight within rc of each centre, z_i's own included
         pairs = tree.query_pairs(rc, output_type="ndarray")
-        near = (
-            w
-            + np.bincount(pairs[:, 0], w[pairs[:, 1]], len(z))
-            + np.bincount(pairs[:, 1], w[pairs[:, 0]], len(z))
-        )
+        near = w + scatter.at_ends(pairs[:, 0], pairs[:, 1], w[pairs[:, 1]], w[pairs[:, 0]], len(z))
     best = {p: np.zeros(len(z)) for p in powers}
     for start in range(0, len(z), _BLOCK):
         xs, ys = x[start : start + _BLOCK, None], y[start : start + _BLOCK, None]

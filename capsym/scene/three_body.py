@@ -41,6 +41,8 @@ import math
 
 import numpy as np
 
+from capsym.scene import scatter
+
 #: modes m kept at the intermediate particle; the rest is bounded (see ``_mode_tail``)
 MODES = 12
 #: the weight of successive modes in the norm of the reflections' bound
@@ -145,8 +147,8 @@ def leading_bounds(a, qe, i_idx, j_idx, r, masks, g_tail=0.0):
     w_ji = qe[i_idx] * a[i_idx] ** 2 / r**4
 
     def sums(m):
-        g = np.bincount(i_idx, w_ij * m, n) + np.bincount(j_idx, w_ji * m, n)
-        h = np.bincount(i_idx, (w_ij * m) ** 2, n) + np.bincount(j_idx, (w_ji * m) ** 2, n)
+        g = scatter.at_ends(i_idx, j_idx, w_ij * m, w_ji * m, n)
+        h = scatter.at_ends(i_idx, j_idx, (w_ij * m) ** 2, (w_ji * m) ** 2, n)
         return g, h
 
     g, h = sums(1.0)
@@ -288,9 +290,7 @@ def mode_sums(z, a, Q, i_idx, j_idx, tail_budget=0.0):
 
     def at_both(v_i, v_j):
         """(N,) sums: v_i added at i, v_j at j, over the pairs."""
-        if np.iscomplexobj(v_i):
-            return at_both(v_i.real, v_j.real) + 1j * at_both(v_i.imag, v_j.imag)
-        return np.bincount(i_idx, v_i, n) + np.bincount(j_idx, v_j, n)
+        return scatter.at_ends(i_idx, j_idx, v_i, v_j, n)
 
     c = a**2 * np.conj(Q)
     c2 = np.abs(c) ** 2
